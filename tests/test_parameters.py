@@ -3,7 +3,10 @@ from importlib import resources
 
 import pytest
 
+import numpy as np
+
 from wheelset.parameters import Parameters
+from wheelset.reconstruction import constraint_residuals, family_member
 
 
 def test_paper_parameters_reproduce_the_reconstruction():
@@ -11,7 +14,25 @@ def test_paper_parameters_reproduce_the_reconstruction():
     P = Parameters.paper()
     assert P.coefficients == pytest.approx(data["a"], rel=1e-12)
     assert P.m == pytest.approx(data["m"])
-    assert P.r0 * P.b == pytest.approx(0.320995)
+    assert (P.r0, P.b) == (0.46, 0.7465)
+
+
+def test_reconstruction_is_a_member_of_the_family():
+    """The stored Table 1 satisfies Table 2 (to its lower bound) and the three Hopf values, and refits to itself."""
+    P = Parameters.paper()
+    residuals = constraint_residuals(P.coefficients, P.m)
+    assert np.abs(residuals[:8]).max() < 0.95  # A3 and A4 cannot do better (fit_table2)
+    assert np.abs(residuals[8:]).max() < 0.05
+    assert P.a1 < P.a5  # the branch p < 0 of eq.(8)
+    member = family_member(P.r0 * P.b, P)
+    assert member.coefficients == pytest.approx(P.coefficients, rel=1e-6)
+    assert member.m == pytest.approx(P.m, rel=1e-6)
+
+
+def test_family_member_reports_a_start_far_from_the_family():
+    far = Parameters.paper().replace(W=Parameters.paper().W * 50)
+    with pytest.raises(RuntimeError, match="no family member"):
+        family_member(0.2, far, max_nfev=40)
 
 
 def test_coefficients_of_eq4():

@@ -33,11 +33,11 @@ def test_check_fails_on_contradiction():
     with pytest.raises(RegistryMismatch, match="exceeds the printed-digit tolerance"):
         registry.check("s5.hopf_speed", 115.6210)
     with pytest.raises(RegistryMismatch, match="now within tolerance"):
-        registry.check("table2.vb.B1", 91.53065099)
+        registry.check("table2.vb.A3", 238.9269914)
     with pytest.raises(RegistryMismatch, match="accounts for"):
-        registry.check("table2.vb.B1", 91.6)
+        registry.check("table2.vb.A3", 239.0)
     with pytest.raises(RegistryMismatch, match="pending"):
-        registry.check("s51.lpc2.speed", 135.36798)
+        registry.check("s51.pd1.speed", 143.57394)
 
 
 def test_every_chapter_named_in_the_registry_exists():

@@ -201,14 +201,19 @@ def _make_integrator(functions, n, npar):
                     e += h * E[j] * K[j, i]
                 err += (e / scale) ** 2
             err = np.sqrt(err / size)
-            if err > 1.0:
-                rejected += 1
             if err <= 1.0:
                 t += h
                 y[:] = tmp  # stage 7 of Dormand–Prince is the new solution (FSAL)
                 K[0, :] = K[6, :]
                 steps += 1
-            factor = 0.9 * err ** -0.2 if err > 0 else 5.0
+            else:
+                # Also NaN: a trial stage that overflowed must count as a
+                # rejection and shrink h, or the loop would never end.
+                rejected += 1
+            if err != err:
+                factor = 0.2
+            else:
+                factor = 0.9 * err ** -0.2 if err > 0 else 5.0
             h *= min(5.0, max(0.2, factor))
             if h < 1e-14 * T or steps + rejected > max_steps:
                 return y, steps, False

@@ -145,6 +145,22 @@ class WheelsetModel:
                          point.normal_form, point.transversality)
 
     # --- time simulation --------------------------------------------------------
+    def ramp(self, speeds_kmh, x0, settle: float = 60.0, tail: float = 5.0) -> np.ndarray:
+        """A quasi-static speed ramp: the attractor's max |y| (m) at each speed (km/h) in turn.
+
+        Each run lasts ``settle`` seconds and starts where the previous one
+        ended, as on a test rig whose speed is stepped; the amplitude is taken
+        over the last ``tail`` seconds.  Stepping up and then down exposes
+        hysteresis where two stable cycles coexist.
+        """
+        x = np.asarray(x0, dtype=float)
+        amplitudes = []
+        for speed_kmh in speeds_kmh:
+            run = self.simulate(x, kmh_to_ms(speed_kmh), settle, samples=int(200 * settle) + 1)
+            amplitudes.append(float(np.abs(run.y[0, run.t >= settle - tail]).max()))
+            x = run.y[:, -1]
+        return np.array(amplitudes)
+
     def simulate(self, x0, speed: float, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
                  f11: float | None = None):
         """Integrate from ``x0`` for ``t_end`` seconds at ``speed`` (m/s).

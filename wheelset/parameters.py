@@ -5,12 +5,12 @@ All quantities are SI.  The model of eq.(3) depends on them only through
 divided by it).
 
 Table 1's values were lost from our copy of the paper (see the book's page
-"Recovering Table 1").  ``Parameters.paper()`` is a *reconstruction*: one
-member of a one-parameter family of ``(a1..a7, m)`` that reproduces all of
-Table 2 and the three Hopf coefficients of §4.2 and §5 in MATCONT's
-convention, mapped back to physical values with the standard rolling radius
-``r0 = 0.43 m`` and ``b = 0.7465 m`` (so ``r0·b = 0.320995 m²``, the family's
-coordinate) and ``L = 1 m`` (only ``k1x·L²`` enters the model).
+"Recovering Table 1").  ``Parameters.paper()`` is a *reconstruction*: the
+member of a one-parameter family of ``(a1..a7, m)`` that reproduces Table 2
+(to its lower bound) and the three Hopf coefficients of §4.2 and §5 in
+MATCONT's convention, on the branch ``a1 < a5`` of eq.(8), at the family
+coordinate ``r0·b`` given by the standard ``r0 = 0.46 m`` and ``b = 0.7465 m``
+(not fitted to anything in §5), with ``L = 1 m`` (only ``k1x·L²`` enters).
 """
 from __future__ import annotations
 

@@ -61,17 +61,26 @@ class PoincareMap:
         return self.projector(self.normal) @ self.orbit.monodromy
 
     def return_time(self, x) -> float:
-        """Time of first return of ``x`` to the hyperplane (Newton from the period)."""
+        """Time of first return of ``x`` to the hyperplane (Newton from the period).
+
+        Converged when the Newton step is below 1e-13 τ, or when it stops
+        shrinking below 1e-9 τ: there the integrator's own error (rtol) is the
+        floor and further steps only wander in that noise.
+        """
         n, x_star, p = self.normal, self.orbit.state, self.orbit.parameters
         tau = self.orbit.period
-        for _ in range(20):
+        previous = np.inf
+        for _ in range(30):
             run = self.flow.flow(x, tau, p, rtol=self.rtol, atol=self.atol)
             g = n @ (run["x"] - x_star)
             step = -g / (n @ run["f"])
             tau += step
-            if abs(step) < 1e-13 * tau:
+            if abs(step) < 1e-13 * tau or (abs(step) < 1e-9 * tau and abs(step) >= 0.5 * previous):
                 return tau
-        raise RuntimeError("return time to the Poincaré section did not converge")
+            previous = abs(step)
+        raise RuntimeError(f"return time to the Poincaré section did not converge: last Newton step "
+                           f"{step:.3g} s at τ = {tau:.12g} s after 30 iterations, from a point "
+                           f"{np.linalg.norm(np.asarray(x) - x_star):.3g} from the cycle")
 
     def second_derivative(self, direction, base=None):
         """``(P''[v, v], τ'[v])`` at ``base`` (default the cycle point) along ``direction``."""

@@ -10,6 +10,12 @@ Eq.(8) depends on the parameters only through four combinations.  With
 each row weighted by half a unit of its last printed digit.  Its residuals are
 a lower bound for *any* parameter set: a row it cannot fit to the printed
 digit, no Table 1 can.
+
+``family_member`` adds the three Hopf coefficients of §4.2 and §5 (MATCONT's
+convention; the §5 one fixes δ1/m, hence m) and solves for ``(a1..a7, m)`` at
+a given ``r0·b = a7/a4``: seven unknowns, seven independent constraints, so
+``r0·b`` runs along a one-parameter family.  Eq.(8) has two sign branches of
+``p`` (``a1 > a5`` or ``a1 < a5``); each carries its own family.
 """
 from __future__ import annotations
 
@@ -20,6 +26,10 @@ from importlib import resources
 import numpy as np
 from scipy.optimize import least_squares
 
+from . import linear, registry
+from .conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
+from .model import DELTA1
+from .normal_form import first_lyapunov_coefficient
 from .parameters import Parameters
 from .units import KMH_PER_MS
 
@@ -72,3 +82,78 @@ def family_parameters(b: float = 0.7465, L: float = 1.0) -> dict[float, Paramete
     members = {m["r0_b"]: Parameters.from_coefficients(m["a"], m["m"], b, m["r0_b"] / b, L) for m in data["members"]}
     members[Parameters.paper().r0 * Parameters.paper().b] = Parameters.paper()
     return dict(sorted(members.items()))
+
+
+TABLE2_ROWS = tuple([(f"table2.vb.A{k}", type_a(w)) for k, w in enumerate(TYPE_A_WIDTHS, start=1)]
+                    + [(f"table2.vb.B{k}", type_b(A)) for k, A in enumerate(TYPE_B_AMPLITUDES, start=1)])
+"""Registry ids of Table 2's speeds and their conicities (eqs.23–24)."""
+
+HOPF_CONSTRAINTS = (("s42.lyapunov.A1", type_a(TYPE_A_WIDTHS[0]), False),
+                    ("s42.lyapunov.B", type_b(TYPE_B_AMPLITUDES[0]), False),
+                    ("s5.lyapunov", type_b_extended(), True))
+"""The three Hopf coefficients: registry id, conicity, whether F_T (δ1/m) enters (eq.26)."""
+
+
+def hopf_coefficient(a, m: float, conicity, lateral_force: bool) -> float:
+    """MATCONT's Re c1 at the Hopf point of eq.(3) or (26), from the closed-form A, B, C of §3."""
+    lam0, lam1, lam2 = (float(conicity.derivative(0.0, order)) for order in (0, 1, 2))
+    A = linear.jacobian_at_origin(a, lam0, linear.bifurcation_speed(a, lam0))
+    C = linear.cubic_form(a, lam2, DELTA1 / m if lateral_force else 0.0)
+    return first_lyapunov_coefficient(A, linear.quadratic_form(a, lam1), C).lyapunov
+
+
+def constraint_residuals(a, m: float) -> np.ndarray:
+    """Table 2's eight speeds, then the three Hopf coefficients: (ours − printed) in last printed digits."""
+    numbers = registry.load()
+    residuals = []
+    for number_id, conicity in TABLE2_ROWS:
+        number = numbers[number_id]
+        ours = linear.bifurcation_speed(a, float(conicity(0.0))) * KMH_PER_MS
+        residuals.append((ours - number.value) / (2 * number.tolerance))
+    for number_id, conicity, lateral_force in HOPF_CONSTRAINTS:
+        number = numbers[number_id]
+        residuals.append((hopf_coefficient(a, m, conicity, lateral_force) - number.value) / (2 * number.tolerance))
+    return np.array(residuals)
+
+
+@dataclass(frozen=True)
+class FamilyMember:
+    r0_b: float
+    coefficients: np.ndarray
+    """``(a1..a7)`` of eq.(4)."""
+    m: float
+    residual_last_digits: np.ndarray
+    """``constraint_residuals``: Table 2's eight rows, then the three Hopf values."""
+
+    def parameters(self, b: float = 0.7465, L: float = 1.0) -> Parameters:
+        """Physical values with the given ``b`` and ``L`` (``r0 = r0_b / b``)."""
+        return Parameters.from_coefficients(self.coefficients, self.m, b, self.r0_b / b, L)
+
+
+def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000) -> FamilyMember:
+    """The member of the family at ``r0·b`` (m²) nearest ``start`` (which fixes the sign branch of p).
+
+    Raises ``RuntimeError`` if the fit does not reach Table 2's lower bound
+    (about one unit of the last digit, see ``fit_table2``) and the Hopf values
+    to their printed digits: then ``start`` was too far from the family.
+    """
+    def unpack(theta):
+        a1, a2, a3, a5, a6, a7, m = np.exp(theta)
+        return np.array([a1, a2, a3, a7 / r0_b, a5, a6, a7]), m
+
+    def residual(theta):
+        a, m = unpack(theta)
+        try:
+            return constraint_residuals(a, m)
+        except ValueError:  # no Hopf point for some row: far from any solution
+            return np.full(len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS), 1e6)
+
+    a = start.coefficients
+    theta = np.log([a[0], a[1], a[2], a[4], a[5], a[6], start.m])
+    result = least_squares(residual, theta, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=max_nfev)
+    a, m = unpack(result.x)
+    r = result.fun
+    if np.abs(r[:len(TABLE2_ROWS)]).max() > 1.5 or np.abs(r[len(TABLE2_ROWS):]).max() > 0.5:
+        raise RuntimeError(f"no family member at r0·b = {r0_b:g} near the start: residuals {np.round(r, 3)} "
+                           "(last printed digits; Table 2 rows then Hopf values)")
+    return FamilyMember(float(r0_b), a, float(m), r)

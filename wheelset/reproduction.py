@@ -37,21 +37,26 @@ def paper_hopf(family: str, argument: float | None = None) -> HopfPoint:
     return paper_model(family, argument).hopf()
 
 
-SECTION51_SPEEDS_KMH = (100.0, 200.0)
+SECTION51_SPEEDS_KMH = (100.0, 160.0)
 """The speed window of the §5.1 continuation (the paper's points lie in 135–148 km/h)."""
+
+SECTION51_MAX_AMPLITUDE = 0.008
+"""§5 considers |y| ≤ 8 mm (no flange contact); the branch stops beyond it (m)."""
 
 
 @lru_cache(maxsize=None)
 def paper_branch() -> Branch:
     """The cycles born at the Hopf point of eq.(26)+(27), continued by shooting (§5.1)."""
-    return continue_cycles(paper_model("B27"), paper_hopf("B27"), speed_kmh=SECTION51_SPEEDS_KMH)
+    return continue_cycles(paper_model("B27"), paper_hopf("B27"), speed_kmh=SECTION51_SPEEDS_KMH,
+                           max_amplitude=SECTION51_MAX_AMPLITUDE)
 
 
-def _first(kind: str):
+def _special(kind: str, k: int):
+    """The k-th (from 1) special point of that kind along the §5.1 branch."""
     special = [s for s in paper_branch().special if s.kind == kind]
-    if not special:
-        raise LookupError(f"the §5.1 branch has no {kind} point")
-    return special[0]
+    if len(special) < k:
+        raise LookupError(f"the §5.1 branch has {len(special)} {kind} points, not {k}")
+    return special[k - 1]
 
 
 def _table2():
@@ -73,10 +78,12 @@ COMPUTATIONS = {
     "s42.lyapunov.B": lambda: paper_hopf("B", TYPE_B_AMPLITUDES[0]).lyapunov,
     "s5.hopf_speed": lambda: paper_hopf("B27").speed_kmh,
     "s5.lyapunov": lambda: paper_hopf("B27").lyapunov,
-    "s51.lpc1.speed": lambda: _first("LPC").speed_kmh,
-    "s51.lpc1.coefficient": lambda: _first("LPC").coefficient,
+    "s51.lpc1.speed": lambda: _special("LPC", 1).speed_kmh,
+    "s51.lpc1.coefficient": lambda: _special("LPC", 1).coefficient,
+    "s51.lpc2.speed": lambda: _special("LPC", 2).speed_kmh,
+    "s51.lpc2.coefficient": lambda: _special("LPC", 2).coefficient,
     # The nontrivial multiplier nearest 1 (the trivial one is 1 on every cycle).
-    "s51.lpc.multiplier": lambda: float(sorted(_first("LPC").multipliers, key=lambda m: abs(m - 1))[1].real),
+    "s51.lpc.multiplier": lambda: float(sorted(_special("LPC", 2).multipliers, key=lambda m: abs(m - 1))[1].real),
 }
 
 
