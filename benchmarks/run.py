@@ -2,10 +2,10 @@
 
 MATCONT's elapsed times in the paper (§5.1) are for cycle continuation:
 Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s.  Our branch of
-the reconstructed model has only LPC1 (see the book), so the route timed is
-Hopf → LPC1 (located, with its coefficient) → the end of the speed window,
-and compared with MATCONT's Hopf → LPC1.  The one-off numba compilation of the
-variational equations is reported separately.
+the reconstructed model has LPC1 and LPC2 but no PD (see the book), so the
+legs timed are Hopf → LPC1 and LPC1 → LPC2 (each located, with its
+coefficient), and the whole branch to 8 mm.  The one-off numba compilation of
+the variational equations is reported separately.
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ def timed(function, repeat: int = 3) -> float:
     return best
 
 
-MATCONT_SECONDS = {"cycles: Hopf → LPC1 located": 14.8}
+MATCONT_SECONDS = {"cycles: Hopf → LPC1 located": 14.8, "cycles: LPC1 → LPC2 located": 7.7}
 """The paper's elapsed MATCONT times (§5.1) for the routes we also compute."""
 
 
@@ -52,14 +52,17 @@ def measure() -> list[tuple[str, float]]:
     model.compiled_flow.flow([0.0, 0, 0, 0], 0.1, model.parameter_vector(30.0))
     compile_time = time.perf_counter() - start
     hopf_point = model.hopf()
-    to_fold = timed(lambda: continue_cycles(model, hopf_point, speed_kmh=(100.0, 140.6)))
-    route = timed(lambda: continue_cycles(model, hopf_point, speed_kmh=(100.0, 200.0)))
+    window = dict(speed_kmh=(100.0, 160.0), max_amplitude=0.008)
+    to_lpc1 = timed(lambda: continue_cycles(model, hopf_point, stop_after=1, **window))
+    to_lpc2 = timed(lambda: continue_cycles(model, hopf_point, stop_after=2, **window))
+    route = timed(lambda: continue_cycles(model, hopf_point, **window))
     return [("build eq.(26)+(27) symbolically", build),
             ("Hopf point + l1 of eq.(26)", hopf),
             ("all of Table 2 with l1 (8 models)", table2),
             ("numba compilation of the flow (once)", compile_time),
-            ("cycles: Hopf → LPC1 located", to_fold),
-            ("cycles: Hopf → LPC1 → 100 km/h", route)]
+            ("cycles: Hopf → LPC1 located", to_lpc1),
+            ("cycles: LPC1 → LPC2 located", to_lpc2 - to_lpc1),
+            ("cycles: the whole branch to 8 mm", route)]
 
 
 def main() -> None:

@@ -112,23 +112,43 @@ class _Continuer:
         return t / np.sqrt(t @ (W * t))
 
     def point(self, orbit):
-        amplitude = self.amplitude(orbit)
-        return BranchPoint(float(orbit.parameters[self.index]), orbit.period, amplitude,
-                           orbit.multipliers, orbit.stable, orbit)
+        return _branch_point(self.flow, orbit, self.index, self.amplitude_component)
 
-    def amplitude(self, orbit, samples=128):
-        """max |x_k| along the orbit: sampled, then refined by a parabola through the largest sample."""
-        x = orbit.state.copy()
-        values = [abs(x[self.amplitude_component])]
-        dt = orbit.period / samples
-        for _ in range(samples):
-            x = self.flow.flow(x, dt, orbit.parameters, rtol=1e-10, atol=1e-14)["x"]
-            values.append(abs(x[self.amplitude_component]))
-        values = np.array(values[:-1])
-        k = int(np.argmax(values))
-        left, mid, right = values[k - 1], values[k], values[(k + 1) % samples]
-        curvature = left - 2 * mid + right
-        return float(mid - 0.125 * (right - left) ** 2 / curvature) if curvature < 0 else float(mid)
+    def amplitude(self, orbit):
+        return cycle_amplitude(self.flow, orbit, self.amplitude_component)
+
+
+def cycle_amplitude(flow: CompiledFlow, orbit: PeriodicOrbit, component: int = 0, samples: int = 128) -> float:
+    """max |x_k| along the orbit: sampled, then refined by a parabola through the largest sample."""
+    x = orbit.state.copy()
+    values = [abs(x[component])]
+    dt = orbit.period / samples
+    for _ in range(samples):
+        x = flow.flow(x, dt, orbit.parameters, rtol=1e-10, atol=1e-14)["x"]
+        values.append(abs(x[component]))
+    values = np.array(values[:-1])
+    k = int(np.argmax(values))
+    left, mid, right = values[k - 1], values[k], values[(k + 1) % samples]
+    curvature = left - 2 * mid + right
+    return float(mid - 0.125 * (right - left) ** 2 / curvature) if curvature < 0 else float(mid)
+
+
+def _branch_point(flow, orbit, parameter_index, amplitude_component) -> BranchPoint:
+    return BranchPoint(float(orbit.parameters[parameter_index]), orbit.period,
+                       cycle_amplitude(flow, orbit, amplitude_component), orbit.multipliers, orbit.stable, orbit)
+
+
+def cycle_at(flow: CompiledFlow, near: BranchPoint, parameter: float, parameter_index: int = 0,
+             amplitude_component: int = 0) -> BranchPoint:
+    """The cycle at exactly ``parameter``, corrected by shooting from the nearby branch point ``near``.
+
+    For comparisons at a given parameter (e.g. with time integration) without
+    interpolating along the branch.  Raises ``ShootingError`` if Newton fails.
+    """
+    p = np.array(near.orbit.parameters, dtype=float)
+    p[parameter_index] = parameter
+    orbit = Shooting(flow, len(near.orbit.points)).correct(near.orbit.state, near.period, p)
+    return _branch_point(flow, orbit, parameter_index, amplitude_component)
 
 
 def _test_functions(t, orbit, index_of_parameter):
@@ -190,22 +210,23 @@ def continue_from(flow: CompiledFlow, first: PeriodicOrbit, second: PeriodicOrbi
                   parameter_range, *, state_scale, period_scale: float, parameter_scale: float, segments: int = 1,
                   amplitude_component: int = 0, step: float = 0.02, min_step: float = 1e-5, max_step: float = 0.3,
                   max_points: int = 400, locate_tol: float = 1e-9, coefficients: bool = True,
-                  max_amplitude: float | None = None, callback=None) -> Branch:
+                  max_amplitude: float | None = None, stop_after: int | None = None, callback=None) -> Branch:
     """Continue a branch through two nearby orbits ``first`` → ``second`` (same number of segments).
 
     The branch ends when the parameter leaves its range, after ``max_points``
-    points, or once the amplitude exceeds ``max_amplitude`` (e.g. the range in
-    which a fitted model is valid).
+    points, once the amplitude exceeds ``max_amplitude`` (e.g. the range in
+    which a fitted model is valid), or once ``stop_after`` special points have
+    been located (as MATCONT stops at a bifurcation).
     """
     weights = _arclength_weights(flow.dim, segments, state_scale, period_scale, parameter_scale)
     continuer = _Continuer(flow, Shooting(flow, segments), parameter_index, weights, amplitude_component)
     lo, hi = sorted(float(b) for b in parameter_range)
     return _continue(continuer, first, second, (lo, hi), step, min_step, max_step, max_points, locate_tol,
-                     coefficients, max_amplitude, callback)
+                     coefficients, max_amplitude, stop_after, callback)
 
 
 def _continue(continuer, first, second, parameter_range, step, min_step, max_step, max_points, locate_tol,
-              coefficients, max_amplitude, callback) -> Branch:
+              coefficients, max_amplitude, stop_after, callback) -> Branch:
     lo, hi = parameter_range
     shooting, index, weights = continuer.shooting, continuer.index, continuer.weights
     u = continuer.pack(second)
@@ -252,6 +273,9 @@ def _continue(continuer, first, second, parameter_range, step, min_step, max_ste
             break
         if max_amplitude is not None and point.amplitude > max_amplitude:
             stop = f"amplitude {point.amplitude:.4g} exceeded {max_amplitude:g} at parameter {u[-1]:.8g}"
+            break
+        if stop_after is not None and len(special) >= stop_after:
+            stop = f"stopped after {len(special)} special points, at parameter {u[-1]:.8g}"
             break
         h = min(h * 1.5, max_step) if iterations <= 3 else (h * 0.7 if iterations >= 6 else h)
     return Branch(points, special, stop)

@@ -194,14 +194,18 @@ def branch_frames(model, branch, frames: int = 16) -> str:
     return _player(fig, update, len(chosen))
 
 
-def f11_frames(model, factors, speed_kmh=(60.0, 300.0)) -> str:
-    """Slider over f11: the one-parameter slice of the (v, f11) diagram, Hopf point and cycle branch."""
+def f11_frames(model, factors, speed_kmh=(100.0, 160.0), max_amplitude=0.008) -> str:
+    """Slider over f11: the one-parameter slice of the (v, f11) diagram, Hopf point and cycle branch.
+
+    Each branch stops at ``max_amplitude`` (m), the 8 mm of §5.
+    """
     from .continuation import continue_cycles
 
     slices = []
     for factor in factors:
         hopf = model.hopf(f11=factor * model.parameters.f11)
-        slices.append((factor, hopf, continue_cycles(model, hopf, speed_kmh=speed_kmh)))
+        slices.append((factor, hopf, continue_cycles(model, hopf, speed_kmh=speed_kmh, max_amplitude=max_amplitude,
+                                                     coefficients=False)))
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=FRAME_DPI)
 
     def update(k):
@@ -216,7 +220,7 @@ def f11_frames(model, factors, speed_kmh=(60.0, 300.0)) -> str:
         ax.plot(hopf.speed_kmh, 0, "ks")
         for s in branch.special:
             ax.plot(s.speed_kmh, 1e3 * s.amplitude, "o", color="tab:red" if s.kind == "LPC" else "tab:green")
-        ax.set_xlim(100, 160), ax.set_ylim(0, 6.5)
+        ax.set_xlim(*speed_kmh), ax.set_ylim(0, 1e3 * max_amplitude + 0.5)
         ax.set_xlabel("speed $v$ (km/h)"), ax.set_ylabel("max $|y|$ (mm)")
         folds = ", ".join(f"{s.kind} {s.speed_kmh:.2f}" for s in branch.special) or "none"
         ax.set_title(f"f11 = {factor:.2f} × Table 1: Hopf {hopf.speed_kmh:.2f} km/h; {folds}", fontsize=9)

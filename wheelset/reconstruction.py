@@ -77,10 +77,13 @@ def fit_table2(lam0, speeds_kmh, last_digit, start) -> Table2Fit:
 
 
 def family_parameters(b: float = 0.7465, L: float = 1.0) -> dict[float, Parameters]:
-    """Parameters of the stored family members, keyed by r0·b (m²), with the given b and L."""
+    """Members of the family on the branch a1 > a5 (``data/table1_family.json``), keyed by r0·b (m²).
+
+    This is the branch first explored (``shared/paper/TABLE1.md``); the book's
+    reconstruction lies on the other one, a1 < a5.
+    """
     data = json.loads(resources.files("wheelset.data").joinpath("table1_family.json").read_text())
     members = {m["r0_b"]: Parameters.from_coefficients(m["a"], m["m"], b, m["r0_b"] / b, L) for m in data["members"]}
-    members[Parameters.paper().r0 * Parameters.paper().b] = Parameters.paper()
     return dict(sorted(members.items()))
 
 
@@ -133,7 +136,8 @@ class FamilyMember:
 def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000) -> FamilyMember:
     """The member of the family at ``r0·b`` (m²) nearest ``start`` (which fixes the sign branch of p).
 
-    Raises ``RuntimeError`` if the fit does not reach Table 2's lower bound
+    ``max_nfev`` bounds the evaluations of the least-squares fit.  Raises
+    ``RuntimeError`` if the fit does not reach Table 2's lower bound
     (about one unit of the last digit, see ``fit_table2``) and the Hopf values
     to their printed digits: then ``start`` was too far from the family.
     """
