@@ -5,7 +5,7 @@ import sympy as sp
 
 from wheelset.compiled import CompiledFlow
 from wheelset.compiled import IntegrationError
-from wheelset.continuation import continue_cycles, continue_from, continue_orbits
+from wheelset.continuation import continue_cycles, continue_from, continue_orbits, cycle_at
 from wheelset.hopf import locate_hopf
 from wheelset.shooting import Shooting, ShootingError
 from wheelset.vector_field import SymbolicVectorField
@@ -54,6 +54,26 @@ def test_exact_fold_of_cycles(fold_system):
     assert not stable[1] and stable[-1], "unstable (subcritical) before the fold, stable after"
     # At a fold, 1 is a double multiplier with a Jordan block: rounding splits it by its square root.
     assert np.sort(np.abs(lpc.multipliers - 1))[1] < 1e-6
+
+
+def test_stop_after_a_fold_then_correct_at_a_given_parameter(fold_system):
+    """The outer cycles are ρ = 1 + √(1 + μ), with period 2π / (1 + k(ρ − 1))."""
+    field, flow, k = fold_system
+    hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
+    branch = continue_orbits(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0, stop_after=1)
+    assert [s.kind for s in branch.special] == ["LPC"] and branch.stop_reason.startswith("stopped after 1")
+    cycle = cycle_at(flow, branch.points[-1], -0.99)
+    assert cycle.parameter == -0.99 and cycle.stable
+    assert cycle.amplitude == pytest.approx(np.sqrt(1.1), rel=1e-6)
+    assert cycle.period == pytest.approx(2 * np.pi / (1 + 0.1 * k), rel=1e-9)
+
+
+def test_integrator_rejects_a_step_that_produced_nan():
+    """ẋ = −2√x reaches 0 at t = 1; trial stages beyond it give NaN, which must shrink the step, not loop."""
+    r = sp.Symbol("r")
+    flow = CompiledFlow(SymbolicVectorField([-r * sp.sqrt(x), -y], (x, y), (r,)))
+    with pytest.raises(IntegrationError, match="failed after"):
+        flow.flow([1.0, 0.0], 2.0, [2.0])
 
 
 def test_exact_period_doubling(flip_system):
