@@ -133,9 +133,12 @@ class FamilyMember:
         return Parameters.from_coefficients(self.coefficients, self.m, b, self.r0_b / b, L)
 
 
-def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000) -> FamilyMember:
+def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000, q: float | None = None) -> FamilyMember:
     """The member of the family at ``r0·b`` (m²) nearest ``start`` (which fixes the sign branch of p).
 
+    Table 2 determines ``q`` of eq.(8) only to a few per cent (``fit_table2``);
+    the fit takes the best value, or holds ``q`` at the given value (to 1e-8
+    relative) so that the effect of that weak direction can be measured.
     ``max_nfev`` bounds the evaluations of the least-squares fit.  Raises
     ``RuntimeError`` if the fit does not reach Table 2's lower bound
     (about one unit of the last digit, see ``fit_table2``) and the Hopf values
@@ -148,15 +151,16 @@ def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000) -> Famil
     def residual(theta):
         a, m = unpack(theta)
         try:
-            return constraint_residuals(a, m)
+            r = constraint_residuals(a, m)
         except ValueError:  # no Hopf point for some row: far from any solution
-            return np.full(len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS), 1e6)
+            r = np.full(len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS), 1e6)
+        return r if q is None else np.append(r, 1e8 * (eq8_combinations(a, r0_b)[3] / q - 1))
 
     a = start.coefficients
     theta = np.log([a[0], a[1], a[2], a[4], a[5], a[6], start.m])
     result = least_squares(residual, theta, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=max_nfev)
     a, m = unpack(result.x)
-    r = result.fun
+    r = result.fun[:len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS)]
     if np.abs(r[:len(TABLE2_ROWS)]).max() > 1.5 or np.abs(r[len(TABLE2_ROWS):]).max() > 0.5:
         raise RuntimeError(f"no family member at r0·b = {r0_b:g} near the start: residuals {np.round(r, 3)} "
                            "(last printed digits; Table 2 rows then Hopf values)")
