@@ -143,14 +143,21 @@ class ExpressionConicity:
         check_smooth([expr], "conicity function")
         self.formula = expr
         self.name = name
+        self._functions = {}
 
     def expression(self, y: sp.Symbol) -> sp.Expr:
         return self.formula.subs(self.symbol, y)
 
     def derivative(self, y, order: int = 0):
-        f = sp.lambdify(self.symbol, sp.diff(self.formula, self.symbol, order), "numpy")
+        f = self._compiled(order)
         value = np.asarray(f(np.asarray(y, dtype=float)), dtype=float) + np.zeros_like(np.asarray(y, dtype=float))
         return value if value.ndim else float(value)
+
+    def _compiled(self, order: int):
+        """λ⁽ᵒʳᵈᵉʳ⁾ as a numpy function, lambdified once per order (plotting calls it often)."""
+        if order not in self._functions:
+            self._functions[order] = sp.lambdify(self.symbol, sp.diff(self.formula, self.symbol, order), "numpy")
+        return self._functions[order]
 
     def __call__(self, y):
         return self.derivative(y, 0)

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .normal_form import HopfNormalForm, NotSimpleHopfError, first_lyapunov_coefficient
-from .vector_field import VectorField
+from .vector_field import VectorField, contract
 
 
 @dataclass(frozen=True)
@@ -82,8 +82,8 @@ def hopf_point_at(field: VectorField, state, parameters, index: int, rtol: float
     D3 = field.derivative(state, parameters, 3)
     normal_form = first_lyapunov_coefficient(
         A,
-        lambda u, v: np.einsum("ijk,j,k->i", D2, u, v),
-        lambda u, v, w: np.einsum("ijkl,j,k,l->i", D3, u, v, w),
+        lambda u, v: contract(D2, u, v),
+        lambda u, v, w: contract(D3, u, v, w),
         rtol=rtol)
     # The equilibrium may move with the parameter: dx/dp = −A⁻¹ f_p, and the
     # Jacobian's total derivative picks up D²f[·, dx/dp].
