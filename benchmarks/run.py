@@ -1,11 +1,10 @@
 """Time the main computations and print ratios (not a test: run `python benchmarks/run.py`).
 
 MATCONT's elapsed times in the paper (§5.1) are for cycle continuation:
-Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s.  Our branch of
-the reconstructed model has LPC1 and LPC2 but no PD (see the book), so the
-legs timed are Hopf → LPC1 and LPC1 → LPC2 (each located, with its
-coefficient), and the whole branch to 8 mm.  The one-off numba compilation of
-the variational equations is reported separately.
+Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s.  We time the
+same four legs on our branch, each ending with the point located and its
+normal-form coefficient computed, and the whole branch to 8 mm.  The one-off
+numba compilation of the variational equations is reported separately.
 """
 from __future__ import annotations
 
@@ -26,7 +25,8 @@ def timed(function, repeat: int = 3) -> float:
     return best
 
 
-MATCONT_SECONDS = {"cycles: Hopf → LPC1 located": 14.8, "cycles: LPC1 → LPC2 located": 7.7}
+MATCONT_SECONDS = {"cycles: Hopf → LPC1 located": 14.8, "cycles: LPC1 → LPC2 located": 7.7,
+                   "cycles: LPC2 → PD1 located": 11.7, "cycles: PD1 → PD2 located": 2.0}
 """The paper's elapsed MATCONT times (§5.1) for the routes we also compute."""
 
 
@@ -53,15 +53,15 @@ def measure() -> list[tuple[str, float]]:
     compile_time = time.perf_counter() - start
     hopf_point = model.hopf()
     window = dict(speed_kmh=(100.0, 160.0), max_amplitude=0.008)
-    to_lpc1 = timed(lambda: continue_cycles(model, hopf_point, stop_after=1, **window))
-    to_lpc2 = timed(lambda: continue_cycles(model, hopf_point, stop_after=2, **window))
+    # Times up to the k-th special point (LPC1, LPC2, PD1, PD2); the legs are their differences.
+    to = [0.0] + [timed(lambda k=k: continue_cycles(model, hopf_point, stop_after=k, **window)) for k in (1, 2, 3, 4)]
     route = timed(lambda: continue_cycles(model, hopf_point, **window))
     return [("build eq.(26)+(27) symbolically", build),
             ("Hopf point + l1 of eq.(26)", hopf),
             ("all of Table 2 with l1 (8 models)", table2),
             ("numba compilation of the flow (once)", compile_time),
-            ("cycles: Hopf → LPC1 located", to_lpc1),
-            ("cycles: LPC1 → LPC2 located", to_lpc2 - to_lpc1),
+            *[(f"cycles: {a} → {b} located", to[k + 1] - to[k])
+              for k, (a, b) in enumerate((("Hopf", "LPC1"), ("LPC1", "LPC2"), ("LPC2", "PD1"), ("PD1", "PD2")))],
             ("cycles: the whole branch to 8 mm", route)]
 
 

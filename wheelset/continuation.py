@@ -13,6 +13,11 @@ arclength:
 * PD (flip): ``det(M + I)`` changes sign (a multiplier crosses −1);
 * NS (torus): a complex pair of multipliers crosses the unit circle (reported).
 
+A sign test sees an odd number of crossings only, so a step is also halved
+when a multiplier near the unit circle moves by more than
+``MAX_MULTIPLIER_JUMP``: a multiplier that dips below −1 and comes back
+within one long step would otherwise hide two flips.
+
 At LPC and PD points the normal-form coefficients of
 ``periodic_normal_form`` are computed.  ``continue_cycles`` is the entry
 point for models with a ``field`` and a speed parameter (km/h at the edges);
@@ -159,6 +164,18 @@ def _test_functions(t, orbit, index_of_parameter):
     return {"LPC": float(t[index_of_parameter]), "PD": pd, "NS": complex_outside}
 
 
+MAX_MULTIPLIER_JUMP = 0.1
+"""Largest accepted change of a Floquet multiplier of modulus ≤ 2 between consecutive points."""
+
+
+def _multiplier_jump(old: np.ndarray, new: np.ndarray) -> float:
+    """How far the multipliers near the unit circle moved: each new one to the nearest old one."""
+    near = new[np.abs(new) <= 2.0]
+    if near.size == 0:
+        return 0.0
+    return float(max(np.min(np.abs(old - m)) for m in near))
+
+
 def _arclength_weights(n, segments, state_scale, period_scale, parameter_scale) -> np.ndarray:
     """Diagonal weights of ``(X, T, p)`` in the arclength, from their typical scales."""
     state_scale = np.broadcast_to(np.asarray(state_scale, dtype=float), (n,))
@@ -253,6 +270,11 @@ def _continue(continuer, first, second, parameter_range, step, min_step, max_ste
                 raise ContinuationError(
                     f"continuation stopped at parameter {u[-1]:.10g}, period {u[-2]:.6g}: the corrector failed "
                     f"with every step down to {min_step:g} ({err})") from err
+            continue
+        if _multiplier_jump(orbit.multipliers, orbit_new.multipliers) > MAX_MULTIPLIER_JUMP and h / 2 >= min_step:
+            # A test function can change sign twice within one long step (a multiplier
+            # dipping below −1 and back) and the pair of flips would go unseen.
+            h /= 2
             continue
         tangent_new = continuer.tangent(jacobian_new, tangent)
         tests_new = _test_functions(tangent_new, orbit_new, -1)

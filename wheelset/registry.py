@@ -28,8 +28,14 @@ EXPLANATIONS = {
     "raw-data": ("The measured conicity data behind the fits are not published.", "errata", "errata-raw-data"),
     "b4-label": ("§4.2 pairs λ_B4 with the speed Table 2 gives to λ_B1; we compute λ_B1.", "errata", "errata-b4-label"),
     "lambda0-digits": ("The printed λ(0) differ from the printed formulas in the 10th decimal.", "errata", "errata-lambda0-digits"),
-    "s51-branch": ("Table 1 is reconstructed (r0 = 0.46 m, not fitted to §5): the folds agree to 3e-6 and 6e-5 "
-                   "in speed, 2e-4 and 3e-3 in c, not to every printed digit.", "errata", "errata-s51-branch"),
+    "s51-branch": ("Table 1 is reconstructed (r0 = 0.46 m, not fitted to §5): LPC1, LPC2 and PD1 agree to 3e-6, 6e-5 "
+                   "and 2e-6 in speed, the fold coefficients to 2e-4 and 3e-3, not to every printed digit.", "errata",
+                   "errata-s51-branch"),
+    "s51-pd2": ("On our branch PD2 comes at 144.21 km/h, just before a third fold of cycles (144.49 km/h) that the "
+                "paper does not report; we cannot tell which of the two differs.", "errata", "errata-s51-branch"),
+    "pd-normalisation": ("MATCONT's printed PD coefficient carries a factor set by its mesh (nf_PD.m scales the discrete "
+                         "adjoint by its 1-norm); only the sign is comparable, and it agrees.", "05_cycles",
+                         "cycles-coefficients"),
     "table2-digits": ("No parameter set fits all of Table 2 to its last digit; ours is a reconstruction.",
                       "errata", "errata-table2-digits"),
 }

@@ -82,6 +82,11 @@ COMPUTATIONS = {
     "s51.lpc1.coefficient": lambda: _special("LPC", 1).coefficient,
     "s51.lpc2.speed": lambda: _special("LPC", 2).speed_kmh,
     "s51.lpc2.coefficient": lambda: _special("LPC", 2).coefficient,
+    "s51.pd1.speed": lambda: _special("PD", 1).speed_kmh,
+    "s51.pd1.coefficient": lambda: _special("PD", 1).coefficient,
+    "s51.pd2.speed": lambda: _special("PD", 2).speed_kmh,
+    "s51.pd2.coefficient": lambda: _special("PD", 2).coefficient,
+    "s51.pd.multiplier": lambda: float(min(_special("PD", 1).multipliers, key=lambda m: abs(m + 1)).real),
     # The nontrivial multiplier nearest 1 (the trivial one is 1 on every cycle).
     "s51.lpc.multiplier": lambda: float(sorted(_special("LPC", 2).multipliers, key=lambda m: abs(m - 1))[1].real),
 }
