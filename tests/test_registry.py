@@ -37,7 +37,7 @@ def test_check_fails_on_contradiction():
     with pytest.raises(RegistryMismatch, match="accounts for"):
         registry.check("table2.vb.A3", 239.0)
     with pytest.raises(RegistryMismatch, match="pending"):
-        registry.check("s51.pd1.speed", 143.57394)
+        registry.check("s52.cpc1.speed", 148.2688)
 
 
 def test_every_chapter_named_in_the_registry_exists():
