@@ -23,10 +23,8 @@ def fold_system():
     return field, CompiledFlow(field), k
 
 
-@pytest.fixture(scope="module")
-def flip_system():
-    """A half-twisting plane around the unit circle: u̇ = μu + cu³, ẇ = −w, θ̇ = 1; PD at μ = 0."""
-    c = 0.7
+def half_twist_field(rate, c):
+    """A half-twisting plane around the unit circle: u̇ = rate·u + cu³, ẇ = −w, θ̇ = 1 (multiplier −e^{2π rate})."""
     X, Y, Z = sp.symbols("X Y Z")
     rho = sp.sqrt(X ** 2 + Y ** 2)
     C, S = X / rho, Y / rho
@@ -35,10 +33,16 @@ def flip_system():
     u_cos, u_sin = a * cos2 + b * sincos, a * sincos + b * sin2
     w_sin, w_cos = -a * sin2 + b * sincos, -a * sincos + b * cos2
     u2 = a ** 2 * cos2 + 2 * a * b * sincos + b ** 2 * sin2
-    adot = (mu + c * u2) * u_cos + w_sin - b / 2
-    bdot = (mu + c * u2) * u_sin - w_cos + a / 2
-    field = SymbolicVectorField([adot * C - (1 + a) * S, adot * S + (1 + a) * C, bdot], (X, Y, Z), (mu,))
-    return CompiledFlow(field), c
+    adot = (rate + c * u2) * u_cos + w_sin - b / 2
+    bdot = (rate + c * u2) * u_sin - w_cos + a / 2
+    return SymbolicVectorField([adot * C - (1 + a) * S, adot * S + (1 + a) * C, bdot], (X, Y, Z), (mu,))
+
+
+@pytest.fixture(scope="module")
+def flip_system():
+    """rate = μ: a flip at μ = 0."""
+    c = 0.7
+    return CompiledFlow(half_twist_field(mu, c)), c
 
 
 def test_exact_fold_of_cycles(fold_system):
@@ -89,6 +93,25 @@ def test_exact_period_doubling(flip_system):
     assert pd.period == pytest.approx(2 * np.pi, rel=1e-10)
     assert pd.coefficient == pytest.approx(c, rel=1e-7)
     assert pd.coefficient_invariant == pytest.approx(-2 * np.pi * c, rel=1e-7)
+
+
+def test_a_pair_of_close_flips_is_not_stepped_over(monkeypatch):
+    """rate = 0.05 − 125μ²: the multiplier −e^{2π rate} is below −1 only for |μ| < 0.02, flips at μ = ±0.02."""
+    import wheelset.continuation as continuation
+
+    flow = CompiledFlow(half_twist_field(sp.Rational(1, 20) - 125 * mu ** 2, 0.7))
+    shooting = Shooting(flow, segments=2)
+    first, second = (shooting.correct([1.0, 0, 0], 2 * np.pi, [p]) for p in (-0.3, -0.29))
+
+    def flips():
+        branch = continue_from(flow, first, second, 0, (-0.3, 0.3), state_scale=0.1, period_scale=2 * np.pi,
+                               parameter_scale=1.0, segments=2, coefficients=False)
+        return [s.parameter for s in branch.special if s.kind == "PD"]
+
+    assert flips() == pytest.approx([-0.02, 0.02], abs=1e-8)
+    # Without the limit on how far multipliers may move per step, both flips fall inside one step.
+    monkeypatch.setattr(continuation, "MAX_MULTIPLIER_JUMP", np.inf)
+    assert flips() == []
 
 
 def test_stuart_landau_cycle_is_exact():
