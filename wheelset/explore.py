@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
 
-from . import linear
+from . import linear, plotting
 from .conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
 from .normal_form import first_lyapunov_coefficient
 from .parameters import Parameters
@@ -211,17 +211,8 @@ def f11_frames(model, factors, speed_kmh=(100.0, 160.0), max_amplitude=0.008) ->
     def update(k):
         ax.clear()
         factor, hopf, branch = slices[k]
-        speeds = [p.speed_kmh for p in branch.points]
-        amplitudes = [1e3 * p.amplitude for p in branch.points]
-        stable = [p.stable for p in branch.points]
-        for j in range(len(speeds) - 1):
-            ok = stable[j] and stable[j + 1]
-            ax.plot(speeds[j:j + 2], amplitudes[j:j + 2], "-" if ok else "--", color="tab:blue" if ok else "tab:red")
-        ax.plot(hopf.speed_kmh, 0, "ks")
-        for s in branch.special:
-            ax.plot(s.speed_kmh, 1e3 * s.amplitude, "o", color="tab:red" if s.kind == "LPC" else "tab:green")
+        plotting.cycle_branch(ax, branch, hopf)
         ax.set_xlim(*speed_kmh), ax.set_ylim(0, 1e3 * max_amplitude + 0.5)
-        ax.set_xlabel("speed $v$ (km/h)"), ax.set_ylabel("max $|y|$ (mm)")
         folds = ", ".join(f"{s.kind} {s.speed_kmh:.2f}" for s in branch.special) or "none"
         ax.set_title(f"f11 = {factor:.2f} × Table 1: Hopf {hopf.speed_kmh:.2f} km/h; {folds}", fontsize=9)
         fig.tight_layout()

@@ -1,4 +1,4 @@
-"""Figures of the book: Fig.1 redrawn, conicity curves (Figs.2, 4), spectra and time series."""
+"""Figures of the book: Fig.1 redrawn, conicity curves (Figs.2, 4), spectra, time series, branches of cycles (Fig.5)."""
 from __future__ import annotations
 
 import numpy as np
@@ -81,3 +81,28 @@ def lateral_time_series(ax, result, label: str):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("$y$ (mm)")
     ax.legend(fontsize=8)
+
+
+def cycle_branch(ax, branch, hopf=None, labels: bool = False):
+    """A branch of cycles, amplitude max|y| (mm) against speed (km/h), as in Fig.5a.
+
+    Solid blue where both ends of a segment are stable, dashed red otherwise;
+    LPC points red, PD points green (annotated if ``labels``); the Hopf point
+    as a black square.
+    """
+    speeds = [p.speed_kmh for p in branch.points]
+    amplitudes = [1e3 * p.amplitude for p in branch.points]
+    stable = [p.stable for p in branch.points]
+    for k in range(len(speeds) - 1):
+        ok = stable[k] and stable[k + 1]
+        ax.plot(speeds[k:k + 2], amplitudes[k:k + 2], "-" if ok else "--", color="tab:blue" if ok else "tab:red",
+                lw=1.5)
+    for point in branch.special:
+        ax.plot(point.speed_kmh, 1e3 * point.amplitude, "o", color="tab:red" if point.kind == "LPC" else "tab:green")
+        if labels:
+            ax.annotate(point.kind, (point.speed_kmh, 1e3 * point.amplitude), textcoords="offset points",
+                        xytext=(5, -12), fontsize=8)
+    if hopf is not None:
+        ax.plot(hopf.speed_kmh, 0, "ks")
+    ax.set_xlabel("speed $v$ (km/h)")
+    ax.set_ylabel("amplitude max $|y|$ (mm)")
