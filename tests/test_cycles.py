@@ -3,8 +3,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.compiled import CompiledFlow
-from wheelset.compiled import IntegrationError
+from wheelset.compiled import CompiledFlow, IntegrationError
 from wheelset.continuation import continue_cycles, continue_from, continue_orbits, cycle_at
 from wheelset.hopf import locate_hopf
 from wheelset.shooting import Shooting, ShootingError
@@ -144,7 +143,6 @@ def test_continuation_reports_bad_starts(fold_system):
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
     with pytest.raises(ValueError, match="outside the range"):
         continue_orbits(flow, hopf, (0.5, 1.0))
-
 
 
 def test_integrator_gives_up_clearly_on_a_blow_up():

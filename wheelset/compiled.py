@@ -210,10 +210,7 @@ def _make_integrator(functions, n, npar):
                 # Also NaN: a trial stage that overflowed must count as a
                 # rejection and shrink h, or the loop would never end.
                 rejected += 1
-            if err != err:
-                factor = 0.2
-            else:
-                factor = 0.9 * err ** -0.2 if err > 0 else 5.0
+            factor = 0.9 * err ** -0.2 if err > 0 else (5.0 if err == 0 else 0.2)  # NaN: shrink
             h *= min(5.0, max(0.2, factor))
             if h < 1e-14 * T or steps + rejected > max_steps:
                 return y, steps, False
