@@ -49,13 +49,13 @@ def measure() -> list[tuple[str, float]]:
     table2 = timed(lambda: [WheelsetModel(parameters, c).hopf() for c in
                             [type_a(w) for w in TYPE_A_WIDTHS] + [type_b(A) for A in TYPE_B_AMPLITUDES]], repeat=1)
     start = time.perf_counter()
-    model.compiled_flow.flow([0.0, 0, 0, 0], 0.1, model.parameter_vector(30.0))
+    model.flow.run([0.0, 0, 0, 0], 0.1, model.parameter_vector(30.0), monodromy=True, sensitivities=[0])
     compile_time = time.perf_counter() - start
     hopf_point = model.hopf()
     window = dict(speed_kmh=(100.0, 160.0), max_amplitude=0.008)
     # Times up to the k-th special point (LPC1, LPC2, PD1, PD2); the legs are their differences.
-    to = [0.0] + [timed(lambda k=k: continue_cycles(model, hopf_point, stop_after=k, **window)) for k in (1, 2, 3, 4)]
-    route = timed(lambda: continue_cycles(model, hopf_point, **window))
+    to = [0.0] + [timed(lambda k=k: continue_cycles(model, hopf_point, stop_after=k, progress=False, **window)) for k in (1, 2, 3, 4)]
+    route = timed(lambda: continue_cycles(model, hopf_point, progress=False, **window))
     return [("build eq.(26)+(27) symbolically", build),
             ("Hopf point + l1 of eq.(26)", hopf),
             ("all of Table 2 with l1 (8 models)", table2),

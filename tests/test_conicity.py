@@ -54,6 +54,12 @@ def test_bad_conicity_input():
         ExpressionConicity("0.2 + k*y**2")
     with pytest.raises(ValueError, match="order must be"):
         type_a().derivative(0.0, -1)
+    with pytest.raises(ValueError, match="Type A width"):
+        type_a("wide")
+    with pytest.raises(ValueError, match="Type B amplitude"):
+        type_b(-0.1)
+    with pytest.raises(ValueError, match="three numbers"):
+        GaussianSum((("big", 0.0, 1.0),))
 
 
 def test_expression_conicity():

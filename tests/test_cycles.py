@@ -3,11 +3,14 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.compiled import CompiledFlow, IntegrationError
-from wheelset.continuation import continue_cycles, continue_from, continue_orbits, cycle_at
-from wheelset.hopf import locate_hopf
-from wheelset.shooting import Shooting, ShootingError
-from wheelset.vector_field import SymbolicVectorField
+from wheelset.continuation import continue_cycles, cycle_at, switch_at_period_doubling
+from wheelset.numerics import cycles
+from wheelset.numerics.field import SymbolicVectorField
+from wheelset.numerics.flow import Flow, IntegrationError
+from wheelset.numerics.hopf import locate_hopf
+from wheelset.numerics.palc import ContinuationSettings
+from wheelset.numerics.results import STATUS_LEFT_DOMAIN, STATUS_STOPPED
+from wheelset.numerics.shooting import Shooting, ShootingError
 
 x, y, z, mu = sp.symbols("x y z mu")
 
@@ -19,7 +22,7 @@ def fold_system():
     rho = x ** 2 + y ** 2
     g, w = mu + 2 * rho - rho ** 2, 1 + k * (rho - 1)
     field = SymbolicVectorField([x * g - y * w, y * g + x * w], (x, y), (mu,))
-    return field, CompiledFlow(field), k
+    return field, Flow(field), k
 
 
 def half_twist_field(rate, c):
@@ -41,42 +44,80 @@ def half_twist_field(rate, c):
 def flip_system():
     """rate = μ: a flip at μ = 0."""
     c = 0.7
-    return CompiledFlow(half_twist_field(mu, c)), c
+    return Flow(half_twist_field(mu, c)), c
 
 
 def test_exact_fold_of_cycles(fold_system):
     field, flow, k = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
-    branch = continue_orbits(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0)
-    (lpc,) = [s for s in branch.special if s.kind == "LPC"]
+    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0)
+    (lpc,) = branch.special
+    assert lpc.kind == "LPC" and lpc.converged and lpc.message == ""
     assert lpc.parameter == pytest.approx(-1.0, abs=1e-10)
+    assert lpc.bracket[0] <= lpc.parameter + 1e-12 and lpc.parameter - 1e-12 <= lpc.bracket[1]
     assert lpc.period == pytest.approx(2 * np.pi, rel=1e-9)
-    assert lpc.amplitude == pytest.approx(1.0, rel=1e-6)
-    assert lpc.coefficient == pytest.approx(2 / k, rel=1e-8)
+    assert lpc.amplitude == pytest.approx(1.0, rel=1e-9)
+    assert lpc.coefficient == pytest.approx(2 / k, rel=1e-8) and lpc.coefficient_invariant == lpc.coefficient
     stable = [p.stable for p in branch.points]
     assert not stable[1] and stable[-1], "unstable (subcritical) before the fold, stable after"
     # At a fold, 1 is a double multiplier with a Jordan block: rounding splits it by its square root.
     assert np.sort(np.abs(lpc.multipliers - 1))[1] < 1e-6
+    assert branch.status == STATUS_LEFT_DOMAIN and branch.success and "left the domain" in branch.message
 
 
 def test_stop_after_a_fold_then_correct_at_a_given_parameter(fold_system):
     """The outer cycles are ρ = 1 + √(1 + μ), with period 2π / (1 + k(ρ − 1))."""
     field, flow, k = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
-    branch = continue_orbits(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0, stop_after=1)
-    assert [s.kind for s in branch.special] == ["LPC"] and branch.stop_reason.startswith("stopped after 1")
-    cycle = cycle_at(flow, branch.points[-1], -0.99)
+    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0, stop_after=1)
+    assert [s.kind for s in branch.special] == ["LPC"] and branch.status == STATUS_STOPPED
+    assert branch.message.startswith("stopped after 1")
+    cycle = cycles.cycle_at(flow, branch.points[-1], -0.99, 0)
     assert cycle.parameter == -0.99 and cycle.stable
-    assert cycle.amplitude == pytest.approx(np.sqrt(1.1), rel=1e-6)
+    assert cycle.amplitude == pytest.approx(np.sqrt(1.1), rel=1e-9)
     assert cycle.period == pytest.approx(2 * np.pi / (1 + 0.1 * k), rel=1e-9)
+
+
+def test_amplitude_is_the_maximum_along_the_orbit(fold_system):
+    """The tracked peak, refined by one Newton step on ẋ = 0, is the exact radius; a coarse sample is not."""
+    _, flow, _ = fold_system
+    shooting = Shooting(flow)
+    orbit = shooting.correct([1.3, 0.4], 2 * np.pi, [-0.5])
+    radius = np.sqrt(1 + np.sqrt(0.5))
+    runs = shooting.runs(orbit.points, orbit.period, orbit.parameters, track=0)
+    assert shooting.amplitude(orbit.points, orbit.period, orbit.parameters, runs, 0) == pytest.approx(radius, rel=1e-11)
+    assert abs(runs[0].peak - radius) > 1e-13
 
 
 def test_integrator_rejects_a_step_that_produced_nan():
     """ẋ = −2√x reaches 0 at t = 1; trial stages beyond it give NaN, which must shrink the step, not loop."""
     r = sp.Symbol("r")
-    flow = CompiledFlow(SymbolicVectorField([-r * sp.sqrt(x), -y], (x, y), (r,)))
+    flow = Flow(SymbolicVectorField([-r * sp.sqrt(x), -y], (x, y), (r,)))
     with pytest.raises(IntegrationError, match="failed after"):
-        flow.flow([1.0, 0.0], 2.0, [2.0])
+        flow.run([1.0, 0.0], 2.0, [2.0])
+
+
+def test_integrator_gives_up_clearly_on_a_blow_up():
+    """x' = x² from x = 1 blows up at t = 1: integrating to t = 2 must raise, not hang."""
+    r = sp.Symbol("r")
+    flow = Flow(SymbolicVectorField([r * x ** 2, -y], (x, y), (r,)))
+    with pytest.raises(IntegrationError, match="failed after"):
+        flow.run([1.0, 0.0], 2.0, [1.0])
+    with pytest.raises(ValueError, match="≥ 0"):
+        flow.run([1.0, 0.0], -1.0, [1.0])
+
+
+def test_sensitivities_to_any_set_of_parameters():
+    """ẋ = a x + b: x(t) = (x0 + b/a) e^{at} − b/a, so ∂x/∂a and ∂x/∂b are known in closed form."""
+    a, b = sp.symbols("a b")
+    flow = Flow(SymbolicVectorField([a * x + b, -y], (x, y), (a, b)))
+    t, x0, av, bv = 0.7, 0.3, -0.8, 0.5
+    run = flow.run([x0, 1.0], t, [av, bv], monodromy=True, sensitivities=(1, 0))
+    e = np.exp(av * t)
+    assert run.x[0] == pytest.approx((x0 + bv / av) * e - bv / av, rel=1e-12)
+    assert run.monodromy == pytest.approx(np.diag([e, np.exp(-t)]), rel=1e-12)
+    assert run.sensitivity[0, 0] == pytest.approx((e - 1) / av, rel=1e-10)
+    assert run.sensitivity[0, 1] == pytest.approx(x0 * t * e + bv * (t * e / av - (e - 1) / av ** 2), rel=1e-10)
 
 
 def test_exact_period_doubling(flip_system):
@@ -85,40 +126,92 @@ def test_exact_period_doubling(flip_system):
     first = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.05])
     second = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.04])
     assert sorted(first.multipliers.real) == pytest.approx(sorted([1, -np.exp(-0.1 * np.pi), -np.exp(-2 * np.pi)]), rel=1e-8)
-    branch = continue_from(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
-                           parameter_scale=0.1, segments=2)
+    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
+                                parameter_scale=0.1, segments=2)
     (pd,) = [s for s in branch.special if s.kind == "PD"]
+    assert pd.converged
     assert pd.parameter == pytest.approx(0.0, abs=1e-10)
     assert pd.period == pytest.approx(2 * np.pi, rel=1e-10)
+    # The unit eigenfunction turns with the plane, so ∫₀¹|v|²dτ = 1 is |v| = 1: c itself;
+    # with ∫₀ᵀ|v|²dt = 1 instead, c/T.
     assert pd.coefficient == pytest.approx(c, rel=1e-7)
-    assert pd.coefficient_invariant == pytest.approx(-2 * np.pi * c, rel=1e-7)
+    assert pd.coefficient_invariant == pytest.approx(c / (2 * np.pi), rel=1e-7)
 
 
 def test_a_pair_of_close_flips_is_not_stepped_over(monkeypatch):
     """rate = 0.05 − 125μ²: the multiplier −e^{2π rate} is below −1 only for |μ| < 0.02, flips at μ = ±0.02."""
-    import wheelset.continuation as continuation
-
-    flow = CompiledFlow(half_twist_field(sp.Rational(1, 20) - 125 * mu ** 2, 0.7))
+    flow = Flow(half_twist_field(sp.Rational(1, 20) - 125 * mu ** 2, 0.7))
     shooting = Shooting(flow, segments=2)
     first, second = (shooting.correct([1.0, 0, 0], 2 * np.pi, [p]) for p in (-0.3, -0.29))
 
     def flips():
-        branch = continue_from(flow, first, second, 0, (-0.3, 0.3), state_scale=0.1, period_scale=2 * np.pi,
-                               parameter_scale=1.0, segments=2, coefficients=False)
+        branch = cycles.from_orbits(flow, first, second, 0, (-0.3, 0.3), state_scale=0.1, period_scale=2 * np.pi,
+                                    parameter_scale=1.0, segments=2, coefficients=False)
         return [s.parameter for s in branch.special if s.kind == "PD"]
 
     assert flips() == pytest.approx([-0.02, 0.02], abs=1e-8)
     # Without the limit on how far multipliers may move per step, both flips fall inside one step.
-    monkeypatch.setattr(continuation, "MAX_MULTIPLIER_JUMP", np.inf)
+    monkeypatch.setattr(cycles, "MAX_MULTIPLIER_JUMP", np.inf)
     assert flips() == []
+
+
+def symmetric_system():
+    """Equivariant under (x, y, z) → −(x, y, z): the circle ρ = 1 turns at ω = 1 + μ/2, and
+    ż = z(μ + (x² − y²)/2 − z²) has the multiplier e^{μT} on it: a pitchfork of cycles at μ = 0, no fold."""
+    rho = x ** 2 + y ** 2
+    omega = 1 + mu / 2
+    return SymbolicVectorField([x * (1 - rho) - omega * y, y * (1 - rho) + omega * x,
+                                z * (mu + (x ** 2 - y ** 2) / 2 - z ** 2)], (x, y, z), (mu,))
+
+
+def test_symmetry_breaking_branch_point_of_cycles():
+    flow = Flow(symmetric_system())
+    shooting = Shooting(flow)
+    first, second = (shooting.correct([1.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.3, -0.28))
+    branch = cycles.from_orbits(flow, first, second, 0, (-0.3, 0.3), state_scale=1.0, period_scale=2 * np.pi,
+                                parameter_scale=0.3)
+    assert [s.kind for s in branch.special] == ["BP"], "a multiplier through +1 without a fold is a branch point"
+    (bp,) = branch.special
+    assert bp.converged and bp.parameter == pytest.approx(0.0, abs=1e-8)
+    assert bp.period == pytest.approx(2 * np.pi, rel=1e-8)
+
+
+def torus_system(rate, turn):
+    """Around the unit circle of (x, y), a plane (u, w) that turns by ``turn`` per revolution and grows by
+    ``rate``: multipliers e^{2π(rate ± i turn)}.  rate = μ: a Neimark–Sacker bifurcation at μ = 0."""
+    u, w = sp.symbols("u w")
+    rho = x ** 2 + y ** 2
+    return SymbolicVectorField([x * (1 - rho) - y, y * (1 - rho) + x,
+                                rate * u - turn * w - u * (u ** 2 + w ** 2), rate * w + turn * u - w * (u ** 2 + w ** 2)],
+                               (x, y, u, w), (mu,))
+
+
+def test_neimark_sacker_is_located_and_a_neutral_saddle_is_not():
+    flow = Flow(torus_system(mu, 0.3))
+    shooting = Shooting(flow)
+    first, second = (shooting.correct([1.0, 0.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.1, -0.09))
+    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=1.0, period_scale=2 * np.pi,
+                                parameter_scale=0.1)
+    (ns,) = branch.special
+    assert ns.kind == "NS" and ns.converged and ns.parameter == pytest.approx(0.0, abs=1e-8)
+    # A real pair ν, 1/ν passing through ν·(1/ν) = 1 makes the bialternate product vanish, but it is no torus.
+    u, w = sp.symbols("u w")
+    rho = x ** 2 + y ** 2
+    saddle = Flow(SymbolicVectorField([x * (1 - rho) - y, y * (1 - rho) + x, (mu + 0.2) * u, (mu - 0.2) * w],
+                                      (x, y, u, w), (mu,)))
+    shooting = Shooting(saddle, segments=2)
+    first, second = (shooting.correct([1.0, 0.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.05, -0.045))
+    branch = cycles.from_orbits(saddle, first, second, 0, (-0.05, 0.05), state_scale=1.0, period_scale=2 * np.pi,
+                                parameter_scale=0.05, segments=2)
+    assert branch.special == []
 
 
 def test_stuart_landau_cycle_is_exact():
     r = sp.Symbol("r")
     c3, nu, m = 1.5, 2.0, 0.4
     rho = x ** 2 + y ** 2
-    flow = CompiledFlow(SymbolicVectorField([r * x - nu * y - rho * (c3 * x - m * y),
-                                             r * y + nu * x - rho * (c3 * y + m * x)], (x, y), (r,)))
+    flow = Flow(SymbolicVectorField([r * x - nu * y - rho * (c3 * x - m * y),
+                                     r * y + nu * x - rho * (c3 * y + m * x)], (x, y), (r,)))
     orbit = Shooting(flow).correct([0.5, 0.1], 3.0, [0.3])
     radius = np.sqrt(0.3 / c3)
     assert np.hypot(*orbit.state) == pytest.approx(radius, rel=1e-9)
@@ -138,25 +231,65 @@ def test_shooting_reports_failure(fold_system):
         Shooting(flow, segments=0)
 
 
-def test_continuation_reports_bad_starts(fold_system):
+def test_continuation_reports_bad_starts_and_settings(fold_system):
     field, flow, _ = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
     with pytest.raises(ValueError, match="outside the range"):
-        continue_orbits(flow, hopf, (0.5, 1.0))
+        cycles.from_hopf(flow, hopf, (0.5, 1.0))
+    for bad, message in ((dict(step=0.0), "step must be a positive"), (dict(step=-0.01), "step must be a positive"),
+                         (dict(max_points=0), "max_points must be"), (dict(step=1.0), "min_step ≤ step ≤ max_step"),
+                         (dict(max_step=float("nan")), "max_step must be a positive finite"),
+                         (dict(max_points=2.5), "whole number")):
+        with pytest.raises(ValueError, match=message):
+            ContinuationSettings(**bad)
 
 
-def test_integrator_gives_up_clearly_on_a_blow_up():
-    """x' = x² from x = 1 blows up at t = 1: integrating to t = 2 must raise, not hang."""
-    r = sp.Symbol("r")
-    flow = CompiledFlow(SymbolicVectorField([r * x ** 2, -y], (x, y), (r,)))
-    with pytest.raises(IntegrationError, match="failed after"):
-        flow.flow([1.0, 0.0], 2.0, [1.0])
+def test_corrector_accepts_its_noise_floor():
+    """A corrector whose residual has rounding noise it cannot get below must converge there, not fail."""
+    from wheelset.numerics.palc import correct
+    from wheelset.numerics.problem import ContinuationProblem, Evaluation
+
+    class NoisyCircle(ContinuationProblem):
+        weights = np.ones(2)
+        free = (1,)
+        noise = np.random.default_rng(1)
+
+        def evaluate(self, u):
+            jitter = 1e-13 * self.noise.standard_normal()
+            return Evaluation(u, np.array([u @ u - 1 + jitter]), 2 * u[None, :])
+
+    problem = NoisyCircle()
+    u, _, iterations = correct(problem, np.array([0.8, 0.7]), np.array([-0.7, 0.8]) / np.hypot(0.7, 0.8),
+                               tolerance=1e-16, max_iterations=12)
+    assert abs(u @ u - 1) < 1e-12 and iterations < 12
+
+
+def test_a_failed_location_reports_its_bracket(fold_system, monkeypatch):
+    """When the corrector fails inside the bracket, the special point says so, with the bracket, and the branch goes on."""
+    from wheelset.numerics import palc
+
+    field, flow, _ = fold_system
+    hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
+    original = palc.correct
+
+    def failing_while_locating(problem, predicted, direction, tolerance, max_iterations, anticipate=True):
+        if not anticipate:
+            raise palc.CorrectorFailure("injected failure")
+        return original(problem, predicted, direction, tolerance, max_iterations, anticipate)
+
+    monkeypatch.setattr(palc, "correct", failing_while_locating)
+    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0)
+    (lpc,) = branch.special
+    assert not lpc.converged and "corrector failed" in lpc.message and "injected" in lpc.message
+    # The bracket is the ends of the step the fold was seen in: at a fold both lie on the same side of μ = −1.
+    assert -1.0 <= min(lpc.bracket) and max(lpc.bracket) < -0.9
+    assert branch.status == STATUS_LEFT_DOMAIN
 
 
 @pytest.fixture(scope="module")
 def wheelset_branch(model_extended):
     hopf = model_extended.hopf()
-    return model_extended, hopf, continue_cycles(model_extended, hopf, speed_kmh=(100.0, 200.0))
+    return model_extended, hopf, continue_cycles(model_extended, hopf, speed_kmh=(100.0, 200.0), progress=False)
 
 
 def test_wheelset_branch_is_confirmed_by_direct_simulation(wheelset_branch):
@@ -174,28 +307,43 @@ def test_wheelset_branch_starts_at_the_hopf_point_and_folds(wheelset_branch):
     z = 1e-5 / (2 * abs(hopf.normal_form.q[0]))
     assert branch.points[0].parameter - hopf.speed == pytest.approx(-hopf.lyapunov * z ** 2 / hopf.transversality, rel=1e-2)
     assert branch.points[0].period == pytest.approx(2 * np.pi / hopf.omega, rel=1e-3)
-    assert all(p.orbit.trivial_multiplier_error < 1e-6 for p in branch.points)
+    # Multipliers come from the corrector's last evaluation, within ~1e-6 of the accepted cycle (palc),
+    # so the trivial one is 1 to about 1e-6 of the spectral radius (a little worse beside a fold, where
+    # the two multipliers near 1 are ill-conditioned); at a located flip, to rounding.
+    assert all(p.orbit.trivial_multiplier_error < 1e-5 * max(1.0, np.abs(p.multipliers).max()) for p in branch.points)
+    assert all(s.orbit.trivial_multiplier_error < 1e-9 for s in branch.special if s.kind == "PD")
     kinds = [s.kind for s in branch.special]
     assert kinds[0] == "LPC"
     lpc = branch.special[0]
     assert lpc.multipliers[np.argsort(np.abs(lpc.multipliers - 1))[1]] == pytest.approx(1.0, abs=1e-4)
     assert branch.points[1].stable and not branch.points[-1].stable
+    assert lpc.bracket_kmh[0] <= lpc.speed_kmh <= lpc.bracket_kmh[1]
+
+
+def test_wheelset_cycle_at_a_given_speed(wheelset_branch):
+    model, hopf, branch = wheelset_branch
+    near = min((p for p in branch.points if p.stable), key=lambda p: abs(p.speed_kmh - 125.0))
+    again = cycle_at(model, near, near.speed_kmh)
+    assert again.period == pytest.approx(near.period, rel=1e-9) and again.amplitude == pytest.approx(near.amplitude, rel=1e-8)
+    cycle = cycle_at(model, near, 125.0)
+    assert cycle.speed_kmh == pytest.approx(125.0, rel=1e-14) and cycle.stable
+    small = sorted((p for p in branch.points[:20] if p.stable), key=lambda p: p.speed_kmh)
+    speeds, amplitudes = [p.speed_kmh for p in small], [p.amplitude for p in small]
+    assert cycle.amplitude == pytest.approx(np.interp(125.0, speeds, amplitudes), rel=1e-2)
 
 
 def test_branch_switching_onto_the_period_two_cycles(flip_system):
     """Past the flip the doubled orbit is exact: u ≡ √(−μ/c), period 4π (two turns of the half twist)."""
-    from wheelset.continuation import switch_at_period_doubling
-
     flow, c = flip_system
     shooting = Shooting(flow, segments=2)
     first = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.05])
     second = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.04])
-    branch = continue_from(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
-                           parameter_scale=0.1, segments=2)
+    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
+                                parameter_scale=0.1, segments=2)
     (pd,) = [s for s in branch.special if s.kind == "PD"]
-    doubled = switch_at_period_doubling(flow, pd, 0, (-0.05, 0.01), state_scale=0.1, parameter_scale=0.1,
-                                        amplitude=0.02, segments=2, amplitude_component=2, max_points=30,
-                                        coefficients=False)
+    doubled = cycles.from_period_doubling(flow, pd, 0, (-0.05, 0.01), state_scale=0.1, parameter_scale=0.1,
+                                          amplitude=0.02, segments=2, amplitude_component=2,
+                                          settings=ContinuationSettings(max_points=30), coefficients=False)
     periodic = [p for p in doubled.points[1:] if p.parameter < -1e-3]
     assert len(periodic) >= 5
     for point in periodic:

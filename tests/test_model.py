@@ -5,7 +5,7 @@ import pytest
 from wheelset import linear
 from wheelset.conicity import ExpressionConicity, type_a
 from wheelset.model import DELTA1, WheelsetModel
-from wheelset.normal_form import first_lyapunov_coefficient
+from wheelset.numerics.normal_form import first_lyapunov_coefficient
 from wheelset.units import kmh_to_ms
 
 
@@ -116,7 +116,7 @@ def test_lateral_force_enters_the_cubic_term(model_extended):
 
 
 def test_hopf_bracket_without_crossing(model_a):
-    with pytest.raises(ValueError, match="no eigenvalue crosses"):
+    with pytest.raises(ValueError, match=r"crosses the imaginary axis for speeds in \[10, 100\] km/h"):
         model_a.hopf(bracket_kmh=(10.0, 100.0))
 
 
@@ -150,3 +150,53 @@ def test_supercritical_cycle_amplitude_matches_normal_form(model_b):
 
 def test_kmh_conversion():
     assert kmh_to_ms(36.0) == pytest.approx(10.0)
+
+
+def test_bad_input_to_the_model_is_named(model_b):
+    with pytest.raises(ValueError, match="t_end must be a positive number of seconds"):
+        model_b.simulate([1e-3, 0, 0, 0], 30.0, -1.0)
+    with pytest.raises(ValueError, match="t_end must be a positive"):
+        model_b.simulate([1e-3, 0, 0, 0], 30.0, -1e-9)
+    with pytest.raises(ValueError, match="four finite numbers"):
+        model_b.simulate([1e-3, 0, 0], 30.0, 1.0)
+    with pytest.raises(ValueError, match="f11_mn must be a number of MN"):
+        model_b.hopf(f11_mn="1.5e6")
+    with pytest.raises(ValueError, match="outside the physical range"):
+        model_b.hopf(f11_mn=1.5e6)  # N given where MN is asked for
+    with pytest.raises(TypeError, match="Parameters object"):
+        WheelsetModel("paper")
+    with pytest.raises(TypeError, match="pair"):
+        model_b.hopf(bracket_kmh=120)
+
+
+def test_creep_coefficient_in_the_wrong_unit_is_caught():
+    from wheelset import Parameters
+
+    with pytest.raises(ValueError, match="outside the physical range.*MN"):
+        Parameters.paper().replace(f11=1.5232)
+    assert Parameters.paper().replace(f11=1.5232e6).f11 == 1.5232e6
+
+
+@pytest.mark.parametrize("speed_kmh, options, error, message", [
+    (120.0, {}, TypeError, "pair"),
+    ((float("nan"), 160.0), {}, ValueError, "positive numbers of km/h"),
+    ((-100.0, 160.0), {}, ValueError, "positive numbers of km/h"),
+    ((160.0, 100.0), {}, ValueError, "increasing"),
+    ((130.0, 160.0), {}, ValueError, r"Hopf point at 91.53\d* km/h lies outside speed_kmh = \[130, 160\] km/h"),
+    ((80.0, 160.0), dict(step=0.0), ValueError, "step must be a positive"),
+    ((80.0, 160.0), dict(step=-0.02), ValueError, "step must be a positive"),
+    ((80.0, 160.0), dict(max_points=0), ValueError, "max_points"),
+    ((80.0, 160.0), dict(max_amplitude=-1.0), ValueError, "max_amplitude"),
+])
+def test_continue_cycles_rejects_bad_input(model_b, speed_kmh, options, error, message):
+    from wheelset.continuation import continue_cycles
+
+    with pytest.raises(error, match=message):
+        continue_cycles(model_b, model_b.hopf(), speed_kmh=speed_kmh, progress=False, **options)
+
+
+def test_messages_quote_km_per_hour(model_b):
+    from wheelset.continuation import continue_cycles
+
+    branch = continue_cycles(model_b, model_b.hopf(), speed_kmh=(80.0, 95.0), progress=False)
+    assert branch.message.startswith("left the domain at v = 95.") and branch.message.endswith("km/h")

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.hopf import hopf_point_at, locate_hopf
-from wheelset.normal_form import NotSimpleHopfError, first_lyapunov_coefficient
-from wheelset.vector_field import SymbolicVectorField
+from wheelset.numerics.hopf import hopf_point_at, locate_hopf
+from wheelset.numerics.normal_form import NotSimpleHopfError, first_lyapunov_coefficient
+from wheelset.numerics.field import SymbolicVectorField
 
 x, y, z = sp.symbols("x y z")
 

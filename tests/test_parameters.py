@@ -6,7 +6,7 @@ import pytest
 import numpy as np
 
 from wheelset.parameters import Parameters
-from wheelset.reconstruction import constraint_residuals, family_member
+from wheelset.reproduction.reconstruction import constraint_residuals, family_member
 
 
 def test_paper_parameters_reproduce_the_reconstruction():

@@ -4,8 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from wheelset import registry, reproduction
-from wheelset.registry import PaperNumber, RegistryMismatch
+from wheelset import reproduction
+from wheelset.reproduction import registry
+from wheelset.reproduction.registry import PaperNumber, RegistryMismatch
 
 BOOK = Path(__file__).resolve().parents[1] / "book"
 

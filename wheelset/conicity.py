@@ -24,6 +24,8 @@ import numpy as np
 import sympy as sp
 from numpy.polynomial import hermite
 
+from .numerics.field import check_smooth
+
 NOMINAL_DISPLACEMENT = 0.003
 """Lateral displacement (m) at which the nominal equivalent conicity is taken."""
 
@@ -48,7 +50,10 @@ class GaussianSum:
         for term in self.terms:
             if len(term) != 3:
                 raise ValueError(f"each term is (amplitude, centre, width), got {term!r}")
-            amplitude, centre, width = (float(t) for t in term)
+            try:
+                amplitude, centre, width = (float(t) for t in term)
+            except (TypeError, ValueError):
+                raise ValueError(f"each term is three numbers (amplitude, centre m, width m), got {term!r}") from None
             if not all(math.isfinite(t) for t in (amplitude, centre, width)):
                 raise ValueError(f"term {term!r} has a non-finite entry")
             if width <= 0:
@@ -74,9 +79,17 @@ class GaussianSum:
         return self.derivative(y, 0)
 
     def expression(self, y: sp.Symbol) -> sp.Expr:
-        """λ as a sympy expression in ``y`` (used to build the model exactly)."""
+        """λ as a sympy expression in ``y`` with its numbers written in."""
         return sum(sp.Float(A) * sp.exp(-((y - sp.Float(c)) / sp.Float(w)) ** 2)
                    for A, c, w in self.terms)
+
+    def parametrised(self, y: sp.Symbol):
+        """``(λ(y), symbols, values)``: λ with each A, c, w a symbol, so that one compiled model
+        serves every Gaussian sum with this number of terms (the values are run-time parameters)."""
+        symbols = sp.symbols(" ".join(f"A{k} c{k} w{k}" for k in range(1, len(self.terms) + 1)), real=True)
+        A, c, w = symbols[0::3], symbols[1::3], symbols[2::3]
+        expression = sum(A[k] * sp.exp(-((y - c[k]) / w[k]) ** 2) for k in range(len(self.terms)))
+        return expression, tuple(symbols), tuple(v for term in self.terms for v in term)
 
 
 def nominal_conicity(conicity) -> float:
@@ -97,14 +110,24 @@ def is_symmetric(conicity, tol: float = 1e-12) -> bool:
     return abs(conicity.derivative(0.0, 1)) <= tol * max(1.0, abs(conicity.derivative(0.0, 2)))
 
 
+def _positive(value, name: str) -> float:
+    """A positive finite number, or a ``ValueError`` that names the argument."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a positive number, got {value!r}")
+    return float(value)
+
+
 def type_a(width: float = TYPE_A_WIDTHS[0]) -> GaussianSum:
-    """The eq.(23) family: two Gaussians at ±3.387 mm of height 0.3378 (Table 2, λ_A)."""
+    """The eq.(23) family: two Gaussians at ±3.387 mm of height 0.3378 (Table 2, λ_A); ``width`` in m."""
+    width = _positive(width, "the Type A width (m)")
     label = {w: f"λ_A{k}" for k, w in enumerate(TYPE_A_WIDTHS, start=1)}.get(width, f"λ_A(w={width:g})")
     return GaussianSum(((0.3378, 0.003387, width), (0.3378, -0.003387, width)), label)
 
 
 def type_b(amplitude: float = TYPE_B_AMPLITUDES[0]) -> GaussianSum:
     """The eq.(24) family: a narrow central Gaussian on a wide one (Table 2, λ_B)."""
+    amplitude = _positive(amplitude, "the Type B amplitude")
     label = {A: f"λ_B{k}" for k, A in enumerate(TYPE_B_AMPLITUDES, start=1)}.get(amplitude, f"λ_B(A={amplitude:g})")
     return GaussianSum(((amplitude, 0.0, 0.0009375), (0.3153, 0.0, 0.009965)), label)
 
@@ -134,8 +157,6 @@ class ExpressionConicity:
     symbol = sp.Symbol("y", real=True)
 
     def __init__(self, formula, name: str = "λ"):
-        from .vector_field import check_smooth
-
         expr = sp.sympify(formula, locals={"y": self.symbol})
         unknown = expr.free_symbols - {self.symbol}
         if unknown:
@@ -147,6 +168,10 @@ class ExpressionConicity:
 
     def expression(self, y: sp.Symbol) -> sp.Expr:
         return self.formula.subs(self.symbol, y)
+
+    def parametrised(self, y: sp.Symbol):
+        """``(λ(y), (), ())``: a formula has no run-time parameters (each formula is compiled once)."""
+        return self.expression(y), (), ()
 
     def derivative(self, y, order: int = 0):
         f = self._compiled(order)

@@ -21,6 +21,22 @@ from importlib import resources
 
 RECONSTRUCTION_FILE = "table1_reconstruction.json"
 
+CREEP_RANGE_N = (1e4, 1e8)
+"""Physical range of a creep coefficient (N): from the §5.2 scans (0.29 MN) to far above any wheelset's."""
+
+
+def check_creep_coefficient(value, name: str = "f11") -> float:
+    """A creep coefficient in N inside ``CREEP_RANGE_N``, or a ``ValueError`` that suggests the unit slip."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"the creep coefficient {name} must be a finite number of N, got {value!r}")
+    lo, hi = CREEP_RANGE_N
+    if not lo <= value <= hi:
+        hint = (f"; {value:g} MN would be {value * 1e6:g} N (use {name}_mn= where a function takes MN)"
+                if value < lo else "")
+        raise ValueError(f"the creep coefficient {name} = {value:g} N is outside the physical range "
+                         f"{lo:g}–{hi:g} N{hint}")
+    return float(value)
+
 
 @dataclass(frozen=True)
 class Parameters:
@@ -57,6 +73,8 @@ class Parameters:
                     raise ValueError(f"stiffness k1x must be >= 0, got {value}")
             elif value <= 0:
                 raise ValueError(f"parameter {f.name} must be positive (physical), got {value}")
+        check_creep_coefficient(self.f11, "f11")
+        check_creep_coefficient(self.f22, "f22")
 
     # Coefficients of eq.(4). a1, a2, a5, a6 in 1/s²; a3, a7 in m/s² (divided
     # by the speed in the model); a4 in 1/(m s²).

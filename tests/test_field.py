@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.vector_field import SymbolicVectorField, contract
+from wheelset.numerics.field import SymbolicVectorField, contract
 
 
 def finite_difference(f, x, h=1e-6):

@@ -16,8 +16,16 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from .field import VectorField, contract
 from .normal_form import HopfNormalForm, NotSimpleHopfError, first_lyapunov_coefficient
-from .vector_field import VectorField, contract
+
+
+class NoCrossingError(ValueError):
+    """No eigenvalue crosses the imaginary axis in the bracket; ``values`` are the leading real parts at its ends."""
+
+    def __init__(self, message: str, values):
+        super().__init__(message)
+        self.values = values
 
 
 @dataclass(frozen=True)
@@ -119,9 +127,10 @@ def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
     values = np.array([g(s) for s in grid])
     crossings = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
     if len(crossings) == 0:
-        raise ValueError(
+        raise NoCrossingError(
             f"no eigenvalue crosses the imaginary axis for parameter in [{lo:g}, {hi:g}] "
-            f"(leading real part from {values[0]:.4g} to {values[-1]:.4g}); widen the bracket")
+            f"(leading real part from {values[0]:.4g} to {values[-1]:.4g}); widen the bracket",
+            (values[0], values[-1]))
     k = crossings[0]
     root = brentq(g, grid[k], grid[k + 1], xtol=xtol * max(1.0, abs(grid[k])), rtol=4 * np.finfo(float).eps)
     point = with_parameter(parameters, index, root)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import html
 
 from . import registry
-from .reproduction import report_rows
+from .numbers import report_rows
 
 
 def markdown_table(headers, rows) -> str:

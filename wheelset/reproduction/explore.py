@@ -12,11 +12,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
 
-from . import linear, plotting
-from .conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
-from .normal_form import first_lyapunov_coefficient
-from .parameters import Parameters
-from .units import kmh_to_ms, ms_to_kmh
+from .. import linear
+from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
+from ..numerics.normal_form import first_lyapunov_coefficient
+from ..parameters import Parameters
+from ..units import kmh_to_ms, ms_to_kmh
+from . import figures
 
 FRAME_DPI = 72
 
@@ -127,11 +128,13 @@ def cycle_frames(model, speeds_kmh, settle: float = 200.0, window: float = 1.0) 
 
 
 def explorer(parameters: Parameters | None = None):
-    """A live explorer for Jupyter: conicity, f11 and speed → eigenvalues, v_b, l1 and a simulation."""
-    import ipywidgets as widgets
-    from IPython.display import display
+    """A live explorer for Jupyter: conicity, f11 and speed → eigenvalues, v_b, l1 and a simulation.
 
-    from .reproduction import paper_model
+    Returns the widget; make it a cell's last line to show it.
+    """
+    import ipywidgets as widgets
+
+    from .numbers import paper_model
 
     parameters = Parameters.paper() if parameters is None else parameters
     family = widgets.ToggleButtons(options=[("Type A (eq.23)", "A"), ("Type B (eq.24)", "B")], value="B")
@@ -144,11 +147,11 @@ def explorer(parameters: Parameters | None = None):
     def refresh(*_):
         argument = (TYPE_A_WIDTHS if family.value == "A" else TYPE_B_AMPLITUDES)[row.value - 1]
         model = paper_model(family.value, argument)
-        f11 = f11_scale.value * parameters.f11
-        hopf = model.hopf(f11=f11)
+        f11_mn = f11_scale.value * parameters.f11 / 1e6
+        hopf = model.hopf(f11_mn=f11_mn)
         v = kmh_to_ms(speed.value)
-        mu = np.linalg.eigvals(model.field.jacobian(np.zeros(4), model.parameter_vector(v, f11)))
-        run = model.simulate([1e-3, 0, 0, 0], v, 5.0, f11=f11)
+        mu = model.eigenvalues(v, f11_mn=f11_mn)
+        run = model.simulate([1e-3, 0, 0, 0], v, 5.0, f11_mn=f11_mn)
         kind = "subcritical" if hopf.lyapunov > 0 else "supercritical"
         summary.value = (f"{model.conicity.name}: λ(0) = {model.lambda0:.5f}; Hopf at {hopf.speed_kmh:.3f} km/h, "
                          f"Re c1 = {hopf.lyapunov:+.2f} ({kind}); leading Re μ at {speed.value:.0f} km/h: "
@@ -166,7 +169,6 @@ def explorer(parameters: Parameters | None = None):
         control.observe(refresh, names="value")
     refresh()
     box = widgets.VBox([widgets.HBox([family, row]), widgets.HBox([f11_scale, speed]), summary, output])
-    display(box)
     return box
 
 
@@ -199,19 +201,19 @@ def f11_frames(model, factors, speed_kmh=(100.0, 160.0), max_amplitude=0.008) ->
 
     Each branch stops at ``max_amplitude`` (m), the 8 mm of §5.
     """
-    from .continuation import continue_cycles
+    from ..continuation import continue_cycles
 
     slices = []
     for factor in factors:
-        hopf = model.hopf(f11=factor * model.parameters.f11)
+        hopf = model.hopf(f11_mn=factor * model.parameters.f11 / 1e6)
         slices.append((factor, hopf, continue_cycles(model, hopf, speed_kmh=speed_kmh, max_amplitude=max_amplitude,
-                                                     coefficients=False)))
+                                                     coefficients=False, progress=False)))
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=FRAME_DPI)
 
     def update(k):
         ax.clear()
         factor, hopf, branch = slices[k]
-        plotting.cycle_branch(ax, branch, hopf)
+        figures.cycle_branch(ax, branch, hopf)
         ax.set_xlim(*speed_kmh), ax.set_ylim(0, 1e3 * max_amplitude + 0.5)
         folds = ", ".join(f"{s.kind} {s.speed_kmh:.2f}" for s in branch.special) or "none"
         ax.set_title(f"f11 = {factor:.2f} × Table 1: Hopf {hopf.speed_kmh:.2f} km/h; {folds}", fontsize=9)

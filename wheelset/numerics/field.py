@@ -1,15 +1,16 @@
 """Smooth autonomous vector fields ``x' = f(x, p)`` and their exact derivatives.
 
-This is the interface every generic algorithm of the package (normal forms,
-Hopf location, shooting, continuation) works with.  It knows nothing about
-railways: the wheelset model of eq.(3)/(26) is one client, the test systems
-(Stuart-Landau, Brusselator, ...) are others.
+This is the interface every generic algorithm of the package works with
+(normal forms, Hopf location, shooting, continuation, codimension-2 curves).
+It knows nothing about railways: the wheelset of eqs.(3)/(26) is one client,
+the test systems (Stuart–Landau, Brusselator, ...) are others.
 
-``SymbolicVectorField`` takes sympy expressions, differentiates them exactly
-(no finite differences) and turns every derivative into compiled numpy code
-once.  Derivative tensors ``D^k f(x)`` have shape ``(n,) + (n,)*k`` and the
-multilinear forms of the paper's eqs.(11)-(12) are their contractions:
-``B(u, v) = D^2 f(x)[u, v]``, ``C(u, v, w) = D^3 f(x)[u, v, w]``.
+``SymbolicVectorField`` takes sympy expressions and differentiates them
+exactly (no finite differences).  Its derivatives are evaluated by compiled
+code that ``codegen`` writes once per field into a disk cache.  Derivative
+tensors ``D^k f(x)`` have shape ``(n,) + (n,)*k``; the multilinear forms of
+the paper's eqs.(11)–(12) are their contractions,
+``B(u, v) = D²f(x)[u, v]`` and ``C(u, v, w) = D³f(x)[u, v, w]``.
 """
 from __future__ import annotations
 
@@ -65,6 +66,13 @@ class VectorField:
         """The symmetric tensor ``D_x^order f(x, p)``."""
         raise NotImplementedError
 
+    def parameter_index(self, name: str) -> int:
+        """Position of the parameter called ``name`` in the parameter vector."""
+        try:
+            return self.parameter_names.index(name)
+        except ValueError:
+            raise ValueError(f"no parameter {name!r}; the parameters are {list(self.parameter_names)}") from None
+
     def B(self, x, p, u, v) -> np.ndarray:
         """Second-order form, eq.(11) of the paper."""
         return contract(self.derivative(x, p, 2), u, v)
@@ -91,6 +99,10 @@ def check_smooth(expressions, what: str = "expression") -> None:
                     "(use a smooth fit, e.g. a sum of Gaussians)")
 
 
+COMPILED_ORDERS = (2, 3)
+"""Derivative tensors evaluated by compiled code; higher orders are lambdified on demand."""
+
+
 class SymbolicVectorField(VectorField):
     """A vector field given by sympy expressions, differentiated exactly.
 
@@ -99,6 +111,10 @@ class SymbolicVectorField(VectorField):
     expressions : sequence of sympy expressions, the components of ``f``.
     state : sequence of sympy symbols, the state variables.
     parameters : sequence of sympy symbols, the parameters, in order.
+
+    Every evaluation goes through ``compiled``, the module that ``codegen``
+    generates for these expressions (written to a disk cache and compiled
+    by numba once; later processes load it).
     """
 
     def __init__(self, expressions, state, parameters):
@@ -114,64 +130,84 @@ class SymbolicVectorField(VectorField):
             raise ValueError(f"expressions contain undeclared symbols {sorted(map(str, unknown))}")
         check_smooth(self.expressions, "vector field component")
         self.parameter_names = tuple(str(s) for s in self.parameters)
-        self._tensors: dict[int, object] = {}
-
-    def _compile(self, array):
-        return sp.lambdify((self.state, self.parameters), array, modules="numpy", cse=True)
+        self._higher: dict[int, object] = {}
 
     @cached_property
-    def _rhs(self):
-        return self._compile(list(self.expressions))
+    def compiled(self):
+        """The generated module (``codegen.CompiledField``) that evaluates this field."""
+        from .codegen import compile_field
 
-    @cached_property
-    def _jacobian(self):
-        return self._compile(self.expressions.jacobian(self.state).tolist())
+        return compile_field(self)
 
-    @cached_property
-    def _parameter_jacobian(self):
-        return self._compile(self.expressions.jacobian(self.parameters).tolist())
+    def tangent_field(self) -> "SymbolicVectorField":
+        """The field ``(x, z)' = (f(x, p), f_x(x, p) z)`` on ℝ²ⁿ: the flow with its first variation.
 
-    @cached_property
-    def _jacobian_parameter_derivative(self):
-        jac = self.expressions.jacobian(self.state)
-        return self._compile([[[sp.diff(jac[i, j], q) for q in self.parameters]
-                               for j in range(self.dim)] for i in range(self.dim)])
-
-    def _tensor_function(self, order: int):
-        if order not in self._tensors:
-            n = self.dim
-            # Derivatives are symmetric: differentiate each sorted index tuple once.
-            unique = {}
-            for idx in itertools.combinations_with_replacement(range(n), order):
-                unique[idx] = [sp.diff(self.expressions[i], *[self.state[j] for j in idx])
-                               for i in range(n)]
-            keys = list(unique)
-            compiled = self._compile([unique[k] for k in keys])
-            scatter = [(idx, keys.index(tuple(sorted(idx))))
-                       for idx in itertools.product(range(n), repeat=order)]
-            self._tensors[order] = (compiled, scatter)
-        return self._tensors[order]
+        Its own variational equations give second derivatives of the flow of
+        ``f`` (``∂(φ_x z)/∂x``, ``∂(φ_x z)/∂p``), which the bordered defining
+        systems of codimension-2 curves differentiate exactly.
+        """
+        z = sp.symbols(f"_z0:{self.dim}")
+        J = self.expressions.jacobian(self.state)
+        return SymbolicVectorField(list(self.expressions) + list(J * sp.Matrix(z)), self.state + z, self.parameters)
 
     def rhs(self, x, p):
-        return np.asarray(self._rhs(x, p), dtype=float)
+        return self.compiled.rhs(x, p)
 
     def jacobian(self, x, p):
-        return np.asarray(self._jacobian(x, p), dtype=float)
+        return self.compiled.jacobian(x, p)
 
     def parameter_jacobian(self, x, p):
-        return np.asarray(self._parameter_jacobian(x, p), dtype=float)
+        return self.compiled.parameter_jacobian(x, p)
 
     def jacobian_parameter_derivative(self, x, p):
-        return np.asarray(self._jacobian_parameter_derivative(x, p), dtype=float)
+        return self.compiled.jacobian_parameter_derivative(x, p)
 
     def derivative(self, x, p, order: int):
         if order < 1:
             raise ValueError(f"derivative order must be at least 1, got {order}")
         if order == 1:
             return self.jacobian(x, p)
-        compiled, scatter = self._tensor_function(order)
+        if order in COMPILED_ORDERS:
+            return self.compiled.derivative(x, p, order)
+        return self._higher_derivative(x, p, order)
+
+    def _higher_derivative(self, x, p, order: int) -> np.ndarray:
+        """Orders above ``COMPILED_ORDERS`` (needed only by the second Lyapunov coefficient)."""
+        if order not in self._higher:
+            self._higher[order] = symmetric_tensor_function(self.expressions, self.state, self.parameters, order)
+        return self._higher[order](x, p)
+
+
+def derivative_keys(n: int, order: int) -> list[tuple[int, ...]]:
+    """The sorted index tuples of the distinct entries of a symmetric tensor of that order on ℝⁿ."""
+    return list(itertools.combinations_with_replacement(range(n), order))
+
+
+def unique_derivatives(expressions, state, order: int):
+    """The distinct ``order``-th partial derivatives: (sorted index tuples, their n components each)."""
+    n = len(state)
+    keys = derivative_keys(n, order)
+    return keys, [[sp.diff(expressions[i], *[state[j] for j in idx]) for i in range(n)] for idx in keys]
+
+
+def scatter_indices(n: int, order: int, keys) -> list[tuple[tuple[int, ...], int]]:
+    """For every index tuple of a symmetric tensor, the position of its sorted tuple in ``keys``."""
+    position = {key: k for k, key in enumerate(keys)}
+    return [(idx, position[tuple(sorted(idx))]) for idx in itertools.product(range(n), repeat=order)]
+
+
+def symmetric_tensor_function(expressions, state, parameters, order: int):
+    """``(x, p) ↦ D^order f(x, p)`` by lambdify (each symmetric entry differentiated once)."""
+    n = len(state)
+    keys, derivatives = unique_derivatives(expressions, state, order)
+    compiled = sp.lambdify((state, parameters), derivatives, modules="numpy", cse=True)
+    scatter = scatter_indices(n, order, keys)
+
+    def evaluate(x, p):
         values = np.asarray(compiled(x, p), dtype=float)
-        tensor = np.empty((self.dim,) * (order + 1))
+        tensor = np.empty((n,) * (order + 1))
         for idx, k in scatter:
             tensor[(slice(None),) + idx] = values[k]
         return tensor
+
+    return evaluate

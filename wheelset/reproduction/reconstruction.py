@@ -26,12 +26,13 @@ from importlib import resources
 import numpy as np
 from scipy.optimize import least_squares
 
-from . import linear, registry
-from .conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
-from .model import DELTA1
-from .normal_form import first_lyapunov_coefficient
-from .parameters import Parameters
-from .units import KMH_PER_MS
+from .. import linear
+from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
+from ..model import DELTA1
+from ..numerics.normal_form import first_lyapunov_coefficient
+from ..parameters import Parameters
+from ..units import KMH_PER_MS
+from . import registry
 
 
 def eq8_combinations(a, r0_b: float) -> np.ndarray:

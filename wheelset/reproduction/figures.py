@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
-from .units import kmh_to_ms
+from ..units import kmh_to_ms
 
 
 def wheelset_schematic(ax):

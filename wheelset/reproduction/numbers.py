@@ -9,11 +9,12 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
+from ..continuation import continue_cycles
+from ..model import HopfPoint, WheelsetModel
+from ..numerics.results import Branch
+from ..parameters import Parameters
 from . import registry
-from .continuation import Branch, continue_cycles
-from .conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
-from .model import HopfPoint, WheelsetModel
-from .parameters import Parameters
 
 
 @lru_cache(maxsize=None)
@@ -48,7 +49,7 @@ SECTION51_MAX_AMPLITUDE = 0.008
 def paper_branch() -> Branch:
     """The cycles born at the Hopf point of eq.(26)+(27), continued by shooting (§5.1)."""
     return continue_cycles(paper_model("B27"), paper_hopf("B27"), speed_kmh=SECTION51_SPEEDS_KMH,
-                           max_amplitude=SECTION51_MAX_AMPLITUDE)
+                           max_amplitude=SECTION51_MAX_AMPLITUDE, progress=False)
 
 
 def _special(kind: str, k: int):

@@ -1,0 +1,1 @@
+"""Generic numerics: vector fields, compiled flows, shooting, continuation, normal forms (no railways)."""

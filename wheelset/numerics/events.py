@@ -1,0 +1,135 @@
+"""Events along a continued curve: test functions that change sign at bifurcations, as objects.
+
+Each event has a ``kind``, a continuous ``value`` (its test function at an
+accepted point), ``crossed`` (whether a change between two points is a real
+crossing) and ``describe`` (the normal-form coefficients at the located
+point, ``(coefficient, coefficient_invariant)``).  The loop in ``palc``
+locates every crossing and asks the problem to build the special point.
+
+On a branch of cycles (one parameter):
+
+* ``Fold`` (LPC): the parameter component of the tangent changes sign;
+* ``PeriodDoubling`` (PD): ``det(M + I)`` changes sign (a multiplier through −1);
+* ``NeimarkSacker`` (NS): a complex pair of multipliers crosses the unit
+  circle, ``|μ|² − 1`` of the pair nearest it; a real pair ν, 1/ν (a
+  neutral saddle, where the bialternate product also vanishes) is not a
+  crossing, and neither is a change in the number of complex pairs;
+* ``BranchPoint`` (BP): the determinant of the Jacobian bordered by the
+  tangent changes sign.  At a fold it does not (the curve is regular
+  there); at a branch point, such as a symmetry-breaking pitchfork of the
+  symmetric cycles of an equivariant system (a multiplier through +1 with
+  no fold), it does.
+
+The codimension-2 events of curves in two parameters are in ``minaug``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .periodic_normal_form import NormalFormError, flip_coefficients, fold_coefficient
+
+
+class Event:
+    """A test function along a curve."""
+
+    kind = "event"
+
+    def value(self, problem, state) -> float:
+        raise NotImplementedError
+
+    def crossed(self, before: float, after: float, old_state, new_state) -> bool:
+        return bool(np.isfinite(before) and np.isfinite(after) and before != 0 and np.sign(before) != np.sign(after))
+
+    def describe(self, problem, state) -> tuple[float | None, float | None]:
+        """Normal-form coefficients at the located point: ``(coefficient, coefficient_invariant)``."""
+        return None, None
+
+    def special_point(self, problem, located):
+        message = located.message
+        try:
+            coefficient, invariant = self.describe(problem, located.state)
+        except (NormalFormError, np.linalg.LinAlgError, ArithmeticError, RuntimeError) as err:
+            coefficient = invariant = None
+            message = (message + "; " if message else "") + f"normal form not computed: {err}"
+        return problem.special_point(self.kind, located, coefficient, invariant, message)
+
+
+def normalised_determinant(matrix: np.ndarray) -> float:
+    """det(A) / Π‖row‖: continuous, with the sign of det(A), and free of the rows' scales."""
+    sign, logdet = np.linalg.slogdet(matrix)
+    rows = np.linalg.norm(matrix, axis=1)
+    if sign == 0 or np.any(rows == 0):
+        return 0.0
+    return float(sign * np.exp(logdet - np.sum(np.log(rows))))
+
+
+class Fold(Event):
+    """LPC: a turning point of the branch in its parameter."""
+
+    kind = "LPC"
+
+    def __init__(self, position: int = -1, coefficients: bool = True):
+        self.position, self.coefficients = position, coefficients
+
+    def value(self, problem, state) -> float:
+        return float(state.tangent[self.position])
+
+    def describe(self, problem, state):
+        if not self.coefficients:
+            return None, None
+        b = fold_coefficient(problem.flow, problem.orbit(state.evaluation))
+        return b, b
+
+
+class PeriodDoubling(Event):
+    """PD: a Floquet multiplier through −1."""
+
+    kind = "PD"
+
+    def __init__(self, coefficients: bool = True):
+        self.coefficients = coefficients
+
+    def value(self, problem, state) -> float:
+        M = problem.orbit(state.evaluation).monodromy
+        return float(np.linalg.det(M + np.eye(M.shape[0])))
+
+    def describe(self, problem, state):
+        if not self.coefficients:
+            return None, None
+        flip = flip_coefficients(problem.flow, problem.orbit(state.evaluation))
+        return flip.rescaled, flip.physical
+
+
+def complex_pairs(multipliers: np.ndarray, tolerance: float = 1e-8) -> np.ndarray:
+    """The upper members of the non-real conjugate pairs among ``multipliers``."""
+    return multipliers[multipliers.imag > tolerance * np.maximum(1.0, np.abs(multipliers))]
+
+
+class NeimarkSacker(Event):
+    """NS: a complex pair of multipliers e^{±iθ} through the unit circle."""
+
+    kind = "NS"
+
+    def value(self, problem, state) -> float:
+        pairs = complex_pairs(problem.orbit(state.evaluation).nontrivial_multipliers)
+        if pairs.size == 0:
+            return np.nan
+        nearest = pairs[np.argmin(np.abs(np.abs(pairs) - 1.0))]
+        return float(abs(nearest) ** 2 - 1.0)
+
+    def crossed(self, before, after, old_state, new_state) -> bool:
+        if not super().crossed(before, after, old_state, new_state):
+            return False
+        counts = [complex_pairs(old.nontrivial_multipliers).size
+                  for old in (old_state.evaluation.data.orbit, new_state.evaluation.data.orbit)]
+        return counts[0] == counts[1]
+
+
+class BranchPoint(Event):
+    """BP: the tangent-bordered Jacobian is singular (two branches cross)."""
+
+    kind = "BP"
+
+    def value(self, problem, state) -> float:
+        bordered = np.vstack([state.evaluation.jacobian, state.tangent * problem.weights])
+        return normalised_determinant(bordered)

@@ -1,0 +1,180 @@
+"""Periodic orbits by (multiple) shooting, for any smooth autonomous ODE.
+
+A cycle of period T is found as ``m`` points ``X = (x_0, ..., x_{m-1})`` with
+
+    φ(T/m; x_i) − x_{i+1} = 0   (i = 0..m−1, x_m = x_0),
+    ⟨f(x_ref), x_0 − x_ref⟩ = 0  (phase condition: x_0 on the hyperplane through x_ref ⟂ the flow).
+
+``Shooting`` evaluates these equations and their Jacobian with respect to
+``(X, T)`` and any chosen parameters, from the variational equations of
+``flow``.  The linearisation of the boundary condition is general: with the
+wrap-around block ``−I`` it is the operator whose kernel is a multiplier +1,
+with ``+I`` a multiplier −1 (``cyclic_operator``); the bordered systems of
+codimension-2 curves are built on it.  ``m = 1`` is single shooting (the
+operator is ``M ∓ I``); more segments keep the Jacobian well conditioned
+when the flow expands strongly.  The monodromy is the product of the
+segment matrices; its eigenvalues are the Floquet multipliers, one of which
+is exactly 1.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .flow import Flow, FlowResult
+
+
+class ShootingError(RuntimeError):
+    """Newton's method for a periodic orbit did not converge."""
+
+
+def sorted_multipliers(M: np.ndarray) -> np.ndarray:
+    mu = np.linalg.eigvals(M)
+    return mu[np.argsort(-np.abs(mu))]
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """A periodic orbit: its points at the segment starts, period, parameters and multipliers."""
+
+    points: np.ndarray
+    period: float
+    parameters: np.ndarray
+    monodromy: np.ndarray
+    multipliers: np.ndarray = field(repr=False)
+    segment_monodromies: tuple = field(default=(), repr=False)
+
+    @property
+    def state(self) -> np.ndarray:
+        """The point on the phase-condition hyperplane."""
+        return self.points[0]
+
+    @property
+    def trivial_multiplier_error(self) -> float:
+        """|μ − 1| for the multiplier closest to 1 (a check of the computation)."""
+        return float(np.min(np.abs(self.multipliers - 1.0)))
+
+    @property
+    def nontrivial_multipliers(self) -> np.ndarray:
+        k = int(np.argmin(np.abs(self.multipliers - 1.0)))
+        return np.delete(self.multipliers, k)
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(np.abs(self.nontrivial_multipliers) < 1.0))
+
+
+class Shooting:
+    """The shooting equations of ``flow`` with ``segments`` intervals, integrated to ``rtol``/``atol``."""
+
+    def __init__(self, flow: Flow, segments: int = 1, rtol: float = 1e-11, atol: float = 1e-14):
+        if int(segments) != segments or segments < 1:
+            raise ValueError(f"segments must be a whole number ≥ 1, got {segments!r}")
+        self.flow, self.segments, self.rtol, self.atol = flow, int(segments), rtol, atol
+
+    @property
+    def dim(self) -> int:
+        return self.flow.dim
+
+    def runs(self, points, period: float, p, sensitivities=(), track: int | None = None) -> list[FlowResult]:
+        """One variational integration per segment (monodromy and the given parameter sensitivities)."""
+        return [self.flow.run(x, period / self.segments, p, monodromy=True, sensitivities=sensitivities,
+                              track=track, rtol=self.rtol, atol=self.atol) for x in points]
+
+    def system(self, points, period: float, p, free=(), reference=None, track: int | None = None):
+        """Residual and Jacobian with respect to ``(X, T, p_free)`` of the shooting equations.
+
+        ``reference`` is the anchor x_ref of the phase condition (default the
+        first point itself).  Returns ``(residual, jacobian, runs)``.
+        """
+        n, m = self.dim, self.segments
+        free = tuple(free)
+        reference = points[0] if reference is None else reference
+        runs = self.runs(points, period, p, free, track)
+        size = n * m + 1
+        residual = np.zeros(size)
+        jacobian = np.zeros((size, size + len(free)))
+        for i, run in enumerate(runs):
+            j = (i + 1) % m
+            rows = slice(i * n, (i + 1) * n)
+            residual[rows] = run.x - points[j]
+            jacobian[rows, i * n:(i + 1) * n] += run.monodromy
+            jacobian[rows, j * n:(j + 1) * n] -= np.eye(n)
+            jacobian[rows, n * m] = run.f / m
+            if free:
+                jacobian[rows, n * m + 1:] = run.sensitivity
+        f_ref = self.flow.rhs(reference, p)
+        residual[-1] = f_ref @ (points[0] - reference)
+        jacobian[-1, :n] = f_ref
+        return residual, jacobian, runs
+
+    def cyclic_operator(self, runs, sign: int = 1) -> np.ndarray:
+        """The nm×nm linearisation of the boundary condition: M_i on the diagonal, −I after it.
+
+        ``sign = +1`` closes the cycle with −I (kernel: multiplier +1, for m = 1
+        ``M − I``); ``sign = −1`` with +I (kernel: multiplier −1, ``M + I``).
+        """
+        n, m = self.dim, self.segments
+        A = np.zeros((n * m, n * m))
+        for i, run in enumerate(runs):
+            j = (i + 1) % m
+            A[i * n:(i + 1) * n, i * n:(i + 1) * n] += run.monodromy
+            wrap = -sign if j == 0 else -1
+            A[i * n:(i + 1) * n, j * n:(j + 1) * n] += wrap * np.eye(n)
+        return A
+
+    def orbit(self, points, period: float, p, runs=None) -> PeriodicOrbit:
+        runs = self.runs(points, period, p) if runs is None else runs
+        M = np.eye(self.dim)
+        for run in runs:
+            M = run.monodromy @ M
+        return PeriodicOrbit(np.array(points, dtype=float), float(period), np.array(p, dtype=float), M,
+                             sorted_multipliers(M), tuple(run.monodromy for run in runs))
+
+    def initial_points(self, x0, period: float, p) -> np.ndarray:
+        """Points at the segment starts, by integrating from ``x0``."""
+        points = [np.asarray(x0, dtype=float)]
+        for _ in range(self.segments - 1):
+            points.append(self.flow.run(points[-1], period / self.segments, p, rtol=self.rtol, atol=self.atol).x)
+        return np.array(points)
+
+    def amplitude(self, points, period: float, p, runs, component: int) -> float:
+        """max |x_component| along the orbit, from the peaks the integrator tracked in ``runs``.
+
+        The tracked peak is a cubic Hermite estimate; it is refined by
+        integrating to its time and taking one Newton step on
+        ``d x_c/dt = f_c = 0`` (the maximum of the local quadratic).
+        """
+        k = int(np.argmax([run.peak for run in runs]))
+        run = runs[k]
+        x = self.flow.run(points[k], run.peak_time, p, rtol=self.rtol, atol=self.atol).x
+        f = self.flow.rhs(x, p)
+        acceleration = (self.flow.jacobian(x, p) @ f)[component]
+        if acceleration == 0.0 or abs(f[component]) > abs(acceleration) * period:
+            return float(max(run.peak, abs(x[component])))
+        return float(abs(x[component] - 0.5 * f[component] ** 2 / acceleration))
+
+    def correct(self, x0, period: float, p, tol: float = 1e-10, max_iterations: int = 20) -> PeriodicOrbit:
+        """Newton on ``(X, T)`` at fixed parameters, from a guess ``x0`` and ``period``."""
+        p = np.asarray(p, dtype=float)
+        points = self.initial_points(x0, period, p)
+        reference = points[0].copy()
+        scale = max(np.abs(points).max(), 1e-300)
+        history = []
+        for _ in range(max_iterations):
+            residual, jacobian, runs = self.system(points, period, p, (), reference)
+            history.append(float(np.linalg.norm(residual)))
+            step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
+            points = points + step[:-1].reshape(points.shape)
+            period = period + step[-1]
+            if not np.isfinite(period) or period <= 0:
+                raise ShootingError(f"Newton drove the period to {period:g}; residual norms "
+                                    f"{['%.2e' % r for r in history]}")
+            if np.linalg.norm(step[:-1]) <= tol * scale and abs(step[-1]) <= tol * period:
+                if np.linalg.norm(self.flow.rhs(points[0], p)) <= 1e-10 * max(1.0, np.linalg.norm(points[0])):
+                    raise ShootingError(f"Newton converged to an equilibrium at {points[0]}, not to a cycle; "
+                                        "start from a larger or better-placed guess")
+                return self.orbit(points, period, p)
+        raise ShootingError(f"no convergence in {max_iterations} Newton steps at parameters {p}; "
+                            f"residual norms {['%.2e' % r for r in history]}")
