@@ -105,13 +105,32 @@ def complex_pairs(multipliers: np.ndarray, tolerance: float = 1e-8) -> np.ndarra
     return multipliers[multipliers.imag > tolerance * np.maximum(1.0, np.abs(multipliers))]
 
 
+def without(multipliers: np.ndarray, critical) -> np.ndarray:
+    """The multipliers with the one nearest each value in ``critical`` removed (e.g. the trivial 1)."""
+    rest = np.asarray(multipliers)
+    for value in critical:
+        rest = np.delete(rest, int(np.argmin(np.abs(rest - value))))
+    return rest
+
+
 class NeimarkSacker(Event):
-    """NS: a complex pair of multipliers e^{±iθ} through the unit circle."""
+    """NS: a complex pair of multipliers e^{±iθ} through the unit circle.
+
+    ``critical`` are the multipliers the curve itself pins (the trivial 1 on a
+    branch; 1, 1 on a fold curve, whose Jordan block rounding splits into a
+    complex pair 1 ± iε; 1, −1 on a flip curve); they are set aside first.
+    """
 
     kind = "NS"
 
+    def __init__(self, critical=(1.0,)):
+        self.critical = tuple(critical)
+
+    def pairs(self, state) -> np.ndarray:
+        return complex_pairs(without(state.evaluation.data.orbit.multipliers, self.critical))
+
     def value(self, problem, state) -> float:
-        pairs = complex_pairs(problem.orbit(state.evaluation).nontrivial_multipliers)
+        pairs = self.pairs(state)
         if pairs.size == 0:
             return np.nan
         nearest = pairs[np.argmin(np.abs(np.abs(pairs) - 1.0))]
@@ -120,9 +139,7 @@ class NeimarkSacker(Event):
     def crossed(self, before, after, old_state, new_state) -> bool:
         if not super().crossed(before, after, old_state, new_state):
             return False
-        counts = [complex_pairs(old.nontrivial_multipliers).size
-                  for old in (old_state.evaluation.data.orbit, new_state.evaluation.data.orbit)]
-        return counts[0] == counts[1]
+        return self.pairs(old_state).size == self.pairs(new_state).size
 
 
 class BranchPoint(Event):

@@ -99,6 +99,8 @@ class SpecialCurvePoint(CurvePoint):
     bracket: tuple = ()
     """The free-parameter values at the two ends of the final bracket."""
     message: str = ""
+    turning: int | None = None
+    """For a TP: which free parameter (0 or 1) the curve turns in."""
 
 
 @dataclass

@@ -1,0 +1,32 @@
+"""AUTO-07p, an independent continuation code (orthogonal collocation), on our branch of §5.1.
+
+bifpy compiles AUTO-07p from source (needs gfortran; the README's test command
+installs both).  Where it is missing the test is skipped with the reason,
+except on CI (``CI=true``), where it must run.
+"""
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import auto07p  # noqa: E402
+
+from wheelset.reproduction import paper_branch, paper_model  # noqa: E402
+
+if not auto07p.available():
+    if os.environ.get("CI", "").lower() == "true":
+        raise RuntimeError("bifpy (AUTO-07p) is not installed, but CI must run this cross-check")
+    pytest.skip("bifpy (AUTO-07p) is not installed: `apt-get install gfortran && pip install bifpy==0.3.0`",
+                allow_module_level=True)
+
+
+def test_auto07p_finds_the_same_special_points():
+    """LPC1, LPC2 and PD1 of the reconstruction agree to 1e-7 relative, with the same route of five points."""
+    ours = paper_branch()
+    theirs = auto07p.continue_cycles(paper_model("B27"), ours.points[3], speed_kmh=(100.0, 170.0))
+    assert [kind for kind, _, _ in theirs.special] == [s.kind for s in ours.special]
+    for (kind, speed_kmh, period), point in list(zip(theirs.special, ours.special))[:3]:
+        assert speed_kmh == pytest.approx(point.speed_kmh, rel=1e-7), kind
+        assert period == pytest.approx(point.period, rel=1e-7), kind
