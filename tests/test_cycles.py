@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.continuation import continue_cycles, cycle_at, switch_at_period_doubling
+from wheelset.continuation import continue_cycles, cycle_at
 from wheelset.numerics import cycles
 from wheelset.numerics.field import SymbolicVectorField
 from wheelset.numerics.flow import Flow, IntegrationError

@@ -18,7 +18,6 @@ the paper's Fig.6.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -33,7 +32,7 @@ from .numerics.field import contract
 from .numerics.normal_form import second_lyapunov_coefficient
 from .numerics.palc import ContinuationSettings, ProgressBar
 from .numerics.results import STATUS_LEFT_DOMAIN
-from .units import kmh_to_ms, ms_to_kmh
+from .units import check_range, kmh_to_ms, ms_to_kmh
 
 KINDS = ("CPC", "LPPD", "GPD", "R1", "R2", "LPNS", "PDNS", "TP", "GH")
 """The codimension-2 points reported on curves (TP: a turning point of a curve in f11 or in the speed)."""
@@ -74,17 +73,7 @@ def _as(kind, point):
 
 
 def _check_box(f11_mn, name="f11_mn"):
-    try:
-        lo, hi = f11_mn
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a pair (low, high) in MN, e.g. (0.2, 2.0); got {f11_mn!r}") from None
-    for value in (lo, hi):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(value) or value <= 0:
-            raise ValueError(f"{name} must be two positive numbers of MN, got {f11_mn!r}")
-    if not lo < hi:
-        raise ValueError(f"{name} must be increasing (low, high), got {f11_mn!r}")
-    return float(lo), float(hi)
+    return check_range(f11_mn, name, "MN", "(0.2, 2.0)")
 
 
 def describe(u_free) -> str:

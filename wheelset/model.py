@@ -33,7 +33,7 @@ from .numerics import hopf as generic_hopf
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
 from .parameters import Parameters, check_creep_coefficient
-from .units import kmh_to_ms, mn_to_n, ms_to_kmh
+from .units import check_range, kmh_to_ms, mn_to_n, ms_to_kmh
 
 DELTA1 = -1.6e11
 """Cubic coefficient δ1 of the lateral force F_T of eq.(26), N/m³."""
@@ -222,15 +222,4 @@ class WheelsetModel:
 
 def check_speed_range(speed_kmh, name: str = "speed_kmh") -> tuple[float, float]:
     """A speed range ``(low, high)`` in km/h: two positive finite numbers, low < high."""
-    try:
-        lo, hi = speed_kmh
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a pair (low, high) of speeds in km/h, e.g. (100, 160); "
-                        f"got {speed_kmh!r}") from None
-    for value in (lo, hi):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(value) or value <= 0:
-            raise ValueError(f"{name} must be two positive numbers of km/h, got {speed_kmh!r}")
-    if not lo < hi:
-        raise ValueError(f"{name} must be increasing (low, high), got {speed_kmh!r}")
-    return float(lo), float(hi)
+    return check_range(speed_kmh, name, "km/h", "(100, 160)")

@@ -31,3 +31,18 @@ def mn_to_n(value_mn, name: str = "f11_mn") -> float:
 def n_to_mn(value: float) -> float:
     """Convert a force coefficient from N to MN."""
     return value / 1e6
+
+
+def check_range(value, name: str, unit: str, example: str) -> tuple[float, float]:
+    """A range ``(low, high)`` of two positive finite numbers, low < high, or an error that names it."""
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair (low, high) in {unit}, e.g. {example}; got {value!r}") from None
+    for bound in (lo, hi):
+        if isinstance(bound, bool) or not isinstance(bound, (int, float, np.integer, np.floating)) \
+                or not math.isfinite(bound) or bound <= 0:
+            raise ValueError(f"{name} must be two positive numbers of {unit}, got {value!r}")
+    if not lo < hi:
+        raise ValueError(f"{name} must be increasing (low, high), got {value!r}")
+    return float(lo), float(hi)

@@ -105,9 +105,10 @@ def null_vectors(A: np.ndarray, count: int = 1):
 class SegmentData:
     """What the tangent-field integration of one segment gives."""
 
-    end: np.ndarray
-    """φ_i = φ(T/m; x_i)."""
-    f_end: np.ndarray
+    x: np.ndarray
+    """φ_i = φ(T/m; x_i), the segment's end."""
+    f: np.ndarray
+    """f(φ_i)."""
     monodromy: np.ndarray
     """M_i = ∂φ_i/∂x_i."""
     sensitivity: np.ndarray
@@ -204,25 +205,6 @@ class CurveProblem(ContinuationProblem):
                                    run.peak_time))
         return out
 
-    def _shooting_system(self, points, period, p, segments):
-        """Residual (nm + 1) and Jacobian w.r.t. (X, T, p_a, p_b) of the shooting equations."""
-        n, m = self.n, self.m
-        size = n * m + 1
-        residual = np.zeros(size)
-        jacobian = np.zeros((size, size + 2))
-        for i, s in enumerate(segments):
-            j = (i + 1) % m
-            rows = slice(i * n, (i + 1) * n)
-            residual[rows] = s.end - points[j]
-            jacobian[rows, i * n:(i + 1) * n] += s.monodromy
-            jacobian[rows, j * n:(j + 1) * n] -= np.eye(n)
-            jacobian[rows, n * m] = s.f_end / m
-            jacobian[rows, n * m + 1:] = s.sensitivity
-        f_ref = self.flow.rhs(self.reference, p)
-        residual[-1] = f_ref @ (points[0] - self.reference)
-        jacobian[-1, :n] = f_ref
-        return residual, jacobian
-
     def _cyclic(self, segments, sign) -> np.ndarray:
         n, m = self.n, self.m
         A = np.zeros((n * m, n * m))
@@ -247,7 +229,7 @@ class CurveProblem(ContinuationProblem):
         for i, (s, w) in enumerate(zip(segments, w_blocks)):
             g[i * n:(i + 1) * n] = alpha * (w @ s.image_x) + (period_weight / m) * (w @ s.jacobian_end @ s.monodromy)
             g[n * m] += (alpha * (w @ s.jacobian_end @ s.image)
-                         + (period_weight / m) * (w @ s.jacobian_end @ s.f_end)) / m
+                         + (period_weight / m) * (w @ s.jacobian_end @ s.f)) / m
             g[n * m + 1:] += alpha * (w @ s.image_p) + (period_weight / m) * (w @ (s.jacobian_end @ s.sensitivity
                                                                                  + s.parameter_jacobian_end))
         return g
@@ -268,7 +250,7 @@ class CurveProblem(ContinuationProblem):
             segments = self._segments(points, period, p, self.directions)
         except IntegrationError as err:
             raise CorrectorFailure(f"the flow could not be integrated there: {err}") from err
-        residual, jacobian = self._shooting_system(points, period, p, segments)
+        residual, jacobian = self.shooting.assemble(points, p, segments, 2, self.reference)
         n, m = self.n, self.m
         if self.kind == "LPC":
             A = self.full_operator(jacobian)
@@ -302,7 +284,7 @@ class CurveProblem(ContinuationProblem):
         for s in segments:
             M = s.monodromy @ M
         c = self.deflation(p)
-        M = M - np.outer(segments[-1].f_end, c)
+        M = M - np.outer(segments[-1].f, c)
         A = M @ M - 2 * kappa * M + np.eye(n)
         V, S, W = bordered_solve(A, *self.borders)
         # d(A y) = dM̂[M̂ y] + M̂ dM̂[y] − 2κ dM̂[y], each dM̂[·] by the tangent field from that direction.
@@ -326,7 +308,7 @@ class CurveProblem(ContinuationProblem):
         # −(ĉᵀy) wᵀ d f(φ_end), with dφ_end = M_{m−1} dx_{m−1} + f_end dT/m + s_{m−1} dp.
         row = -(c @ y) * (w @ last.jacobian_end)
         g[(m - 1) * n:m * n] += row @ last.monodromy
-        g[n * m] += row @ last.f_end / m
+        g[n * m] += row @ last.f / m
         g[n * m + 1:] += row @ last.sensitivity
         images = [y]
         for s in segments[:-1]:

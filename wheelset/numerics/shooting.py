@@ -88,13 +88,21 @@ class Shooting:
         ``reference`` is the anchor x_ref of the phase condition (default the
         first point itself).  Returns ``(residual, jacobian, runs)``.
         """
-        n, m = self.dim, self.segments
-        free = tuple(free)
         reference = points[0] if reference is None else reference
-        runs = self.runs(points, period, p, free, track)
+        runs = self.runs(points, period, p, tuple(free), track)
+        residual, jacobian = self.assemble(points, p, runs, len(tuple(free)), reference)
+        return residual, jacobian, runs
+
+    def assemble(self, points, p, runs, free: int, reference):
+        """The shooting residual and its Jacobian from the segments' integrations.
+
+        Each run needs ``x`` (the segment's end), ``monodromy``, ``f`` (f at the
+        end) and, with ``free`` > 0 parameters, ``sensitivity`` (n × free).
+        """
+        n, m = self.dim, self.segments
         size = n * m + 1
         residual = np.zeros(size)
-        jacobian = np.zeros((size, size + len(free)))
+        jacobian = np.zeros((size, size + free))
         for i, run in enumerate(runs):
             j = (i + 1) % m
             rows = slice(i * n, (i + 1) * n)
@@ -107,7 +115,7 @@ class Shooting:
         f_ref = self.flow.rhs(reference, p)
         residual[-1] = f_ref @ (points[0] - reference)
         jacobian[-1, :n] = f_ref
-        return residual, jacobian, runs
+        return residual, jacobian
 
     def cyclic_operator(self, runs, sign: int = 1) -> np.ndarray:
         """The nm×nm linearisation of the boundary condition: M_i on the diagonal, −I after it.
