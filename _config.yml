@@ -2,7 +2,7 @@ title: "wheelset: bifurcations of a rolling wheelset"
 author: the wheelset developers
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, tests, benchmarks, .ci, "book/vendor", "book/_ext"]
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, tests, benchmarks, .ci, "book/vendor", "book/_ext", "book/_static"]
 
 execute:
   execute_notebooks: force
@@ -24,6 +24,8 @@ sphinx:
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     html_show_copyright: false
+    html_static_path: [book/_static]
+    html_css_files: [wheelset.css]
     suppress_warnings: ["mystnb.unknown_mime_type"]
 
 html:

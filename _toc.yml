@@ -6,6 +6,7 @@ chapters:
 - file: book/03_hopf
 - file: book/04_conicity
 - file: book/05_cycles
+- file: book/05b_codim2
 - file: book/06_conclusions
 - file: book/explorer
 - file: book/recovering_table1

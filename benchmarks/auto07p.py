@@ -59,6 +59,11 @@ class AutoBranch:
     points: int
     seconds: float
     """Wall time of ``auto.run`` (AUTO's whole run: tracing, gfortran, the continuation, parsing)."""
+    labelled: dict | None = None
+    """AUTO's first LP and PD points by kind, to restart two-parameter loci from."""
+    settings: dict | None = None
+    func: object = None
+    stpnt: object = None
 
 
 def continue_cycles(model, start, speed_kmh=(100.0, 170.0), ntst: int = 80, ncol: int = 4,
@@ -86,4 +91,42 @@ def continue_cycles(model, start, speed_kmh=(100.0, 170.0), ntst: int = 80, ncol
     points = result.branches[0].points
     special = [(kinds[p.point_type], p.parameters[0] * KMH_PER_MS, p.parameters[1])
                for p in points if p.point_type in kinds]
-    return AutoBranch(special, len(points), seconds)
+    labelled = {}
+    for p in points:
+        if p.point_type in kinds:
+            labelled.setdefault(kinds[p.point_type], p)
+    return AutoBranch(special, len(points), seconds, labelled, settings, equations(model), stpnt)
+
+
+@dataclass
+class AutoLocus:
+    special: list
+    """(AUTO's point type, speed km/h, f11 MN) of the labelled points of the locus."""
+    points: int
+    seconds: float
+    """Wall time of the four ``auto.restart`` calls (two directions, each with AUTO's starting-data stage)."""
+
+
+def locus(branch: AutoBranch, kind: str, speed_kmh=(80.0, 220.0), f11_mn=(0.2, 2.0)) -> AutoLocus:
+    """The two-parameter locus (v, f11) of AUTO's first ``kind`` ("LPC" or "PD") point, in both directions, within
+    the box; ISW = 2, which in AUTO takes a run that generates starting data and a run on the locus itself."""
+    from bifpy import auto
+
+    icu = [1, 2, auto.PERIOD_INDEX]
+    settings = dict(branch.settings, nmx=3000, ds=0.01, dsmin=1e-6, dsmax=0.2, rl0=speed_kmh[0] / KMH_PER_MS,
+                    rl1=speed_kmh[1] / KMH_PER_MS)
+    stop = {2: [f11_mn[0] * 1e6 / F11_SCALE, f11_mn[1] * 1e6 / F11_SCALE]}
+    special, count = [], 0
+    clock = time.perf_counter()
+    for direction in (1.0, -1.0):
+        run = dict(settings, ds=direction * settings["ds"])
+        start = auto.restart(branch.func, run, branch.labelled[kind], icu=icu, isw=2, stpnt=branch.stpnt,
+                             uzstop=stop, transpile=True, jac=auto.AUTO_JACOBIAN)
+        first = [p for p in start.branches[0].points if p.is_labeled][-1]
+        result = auto.restart(branch.func, run, first, icu=icu, isw=2, stpnt=branch.stpnt, uzstop=stop,
+                              transpile=True, jac=auto.AUTO_JACOBIAN)
+        points = [p for b in result.branches for p in b.points]
+        count += len(points)
+        special += [(p.point_type.name, p.parameters[0] * KMH_PER_MS, p.parameters[1] * F11_SCALE / 1e6)
+                    for p in points if p.is_labeled]
+    return AutoLocus(special, count, time.perf_counter() - clock)

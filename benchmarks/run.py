@@ -1,76 +1,208 @@
-"""Time the main computations and print ratios (not a test: run `python benchmarks/run.py`).
+"""Time the main computations beside MATCONT's reported times and AUTO-07p's, and print the ratios.
 
-MATCONT's elapsed times in the paper (§5.1) are for cycle continuation:
-Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s.  We time the
-same four legs on our branch, each ending with the point located and its
-normal-form coefficient computed, and the whole branch to 8 mm.  The one-off
-numba compilation of the variational equations is reported separately.
+Not a test: run ``python benchmarks/run.py`` (add ``--quick`` to skip AUTO-07p's two-parameter loci).  It
+writes ``benchmarks/results.json``, which the book's *Performance* page shows with the machine it ran on.
+
+Three times, defined once (the core issue):
+
+* **first run**: a fresh process with an empty disk cache: the symbolic model, code generation, numba
+  compilation and the computation;
+* **cold**: a fresh process with the disk cache of a previous run;
+* **warm**: the same computation a second time in one process.
+
+The computations: the §5.1 branch from the Hopf point with its five special points (the route the paper
+times leg by leg: Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s in MATCONT), the fold curve of
+§5.2 (MATCONT: CPC1 → CPC2 102.4 s) and the flip curve (LPPD1 → LPPD2 314 s).  AUTO-07p runs the same
+branch (NTST = 80, agreeing with ours to 1e-9) and, with ISW = 2, the same two curves in the same box.
 """
 from __future__ import annotations
 
+import argparse
+import json
+import os
 import platform
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
-from wheelset import Parameters, WheelsetModel, type_a, type_b, type_b_extended
-from wheelset.continuation import continue_cycles
-from wheelset.conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results.json"
 
-
-def timed(function, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
-MATCONT_SECONDS = {"cycles: Hopf → LPC1 located": 14.8, "cycles: LPC1 → LPC2 located": 7.7,
-                   "cycles: LPC2 → PD1 located": 11.7, "cycles: PD1 → PD2 located": 2.0}
-"""The paper's elapsed MATCONT times (§5.1) for the routes we also compute."""
+MATCONT_SECONDS = {"Hopf → LPC1": 14.8, "LPC1 → LPC2": 7.7, "LPC2 → PD1": 11.7, "PD1 → PD2": 2.0,
+                   "CPC1 → CPC2 (fold curve)": 102.4, "LPPD1 → LPPD2 (flip curve)": 314.0}
+"""MATCONT's elapsed times as the paper reports them (§5.1, §5.2)."""
 
 
 def machine() -> str:
-    import os
-
     import numpy
 
-    return (f"{platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
-            f"Python {platform.python_version()}, numpy {numpy.__version__}").replace("  ", " ")
+    cpu = platform.processor() or platform.machine()
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {numpy.__version__}"
 
 
-def measure() -> list[tuple[str, float]]:
-    """(name, seconds) of the main computations, best of a few runs."""
-    parameters = Parameters.paper()
-    build = timed(lambda: WheelsetModel(parameters, type_b_extended(), lateral_force=True), repeat=1)
-    model = WheelsetModel(parameters, type_b_extended(), lateral_force=True)
-    model.hopf()  # compile the lambdified derivative tensors once
-    hopf = timed(model.hopf)
-    table2 = timed(lambda: [WheelsetModel(parameters, c).hopf() for c in
-                            [type_a(w) for w in TYPE_A_WIDTHS] + [type_b(A) for A in TYPE_B_AMPLITUDES]], repeat=1)
+def branch_task() -> dict:
+    """The §5.1 branch (Hopf point included), timed from the import of the library."""
     start = time.perf_counter()
-    model.flow.run([0.0, 0, 0, 0], 0.1, model.parameter_vector(30.0), monodromy=True, sensitivities=[0])
-    compile_time = time.perf_counter() - start
-    hopf_point = model.hopf()
-    window = dict(speed_kmh=(100.0, 160.0), max_amplitude=0.008)
-    # Times up to the k-th special point (LPC1, LPC2, PD1, PD2); the legs are their differences.
-    to = [0.0] + [timed(lambda k=k: continue_cycles(model, hopf_point, stop_after=k, progress=False, **window)) for k in (1, 2, 3, 4)]
-    route = timed(lambda: continue_cycles(model, hopf_point, progress=False, **window))
-    return [("build eq.(26)+(27) symbolically", build),
-            ("Hopf point + l1 of eq.(26)", hopf),
-            ("all of Table 2 with l1 (8 models)", table2),
-            ("numba compilation of the flow (once)", compile_time),
-            *[(f"cycles: {a} → {b} located", to[k + 1] - to[k])
-              for k, (a, b) in enumerate((("Hopf", "LPC1"), ("LPC1", "LPC2"), ("LPC2", "PD1"), ("PD1", "PD2")))],
-            ("cycles: the whole branch to 8 mm", route)]
+    from wheelset.reproduction import paper_branch
+
+    branch = paper_branch()
+    return {"seconds": time.perf_counter() - start, "special": [(s.kind, s.speed_kmh) for s in branch.special]}
+
+
+def curves_task() -> dict:
+    """The §5.2 fold and flip curves (from the §5.1 branch, which is timed apart), timed from the import."""
+    start = time.perf_counter()
+    from wheelset.reproduction import paper_branch, paper_curve
+
+    paper_branch()
+    middle = time.perf_counter()
+    paper_curve("LPC"), paper_curve("PD")
+    return {"seconds": time.perf_counter() - start, "curves": time.perf_counter() - middle}
+
+
+TASKS = {"branch": branch_task, "curves": curves_task}
+
+
+def in_fresh_process(task: str, cache: str) -> dict:
+    env = dict(os.environ, WHEELSET_CACHE_DIR=cache, WHEELSET_PROGRESS="0")
+    clock = time.perf_counter()
+    out = subprocess.run([sys.executable, __file__, "--child", task], env=env, capture_output=True, text=True,
+                         check=True)
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    result["process"] = time.perf_counter() - clock  # including the interpreter's start and imports
+    return result
+
+
+def legs(model, hopf, window) -> dict:
+    """Warm times up to each special point of §5.1, as differences: the legs MATCONT reports."""
+    from wheelset.continuation import continue_cycles
+
+    to = [0.0]
+    for k in (1, 2, 3, 4):
+        clock = time.perf_counter()
+        continue_cycles(model, hopf, stop_after=k, progress=False, **window)
+        to.append(time.perf_counter() - clock)
+    names = ("Hopf → LPC1", "LPC1 → LPC2", "LPC2 → PD1", "PD1 → PD2")
+    return {name: to[k + 1] - to[k] for k, name in enumerate(names)}
+
+
+def curve_legs(model, start, kinds) -> dict:
+    """A whole curve in the §5.2 box, and the time between the two points of ``kinds`` along it (warm)."""
+    from wheelset.codim2 import track
+    from wheelset.reproduction import SECTION52_BOX
+
+    stamps = []
+    clock = time.perf_counter()
+    curve = track(model, start, progress=False, callback=lambda point: stamps.append(time.perf_counter()),
+                  **SECTION52_BOX)
+    total = time.perf_counter() - clock
+    ends = [s for s in curve.special if s.kind == kinds]
+    # The leg between the two points: the time spent on the curve points between them (the curve is traced
+    # from the start outwards in two directions, so the leg is a sum over the points it contains).
+    index = [min(range(len(curve.points)), key=lambda j: abs(curve.points[j].speed_kmh - s.speed_kmh)
+                 + abs(curve.points[j].f11_mn - s.f11_mn)) for s in ends[:2]]
+    share = (abs(index[1] - index[0]) / max(len(curve.points) - 1, 1)) if len(index) == 2 else float("nan")
+    return {"whole curve": total, "points": len(curve.points), "leg share": share, "leg": share * total,
+            "callbacks": len(stamps)}
+
+
+def profile(function, top: int = 8) -> list:
+    """Where a warm computation spends its time: [(function, own seconds, share)] of the ``top`` functions."""
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    profiler.runcall(function)
+    stats = pstats.Stats(profiler).stats
+    total = sum(entry[2] for entry in stats.values())
+    rows = sorted(((f"{Path(file).name}:{line} {name}", entry[2]) for (file, line, name), entry in stats.items()),
+                  key=lambda row: -row[1])[:top]
+    return [(name, seconds, seconds / total) for name, seconds in rows]
+
+
+def measure(quick: bool = False) -> dict:
+    from wheelset.continuation import continue_cycles
+    from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, numbers, paper_model
+    from wheelset.reproduction import special_point
+
+    results = {"machine": machine(), "date": time.strftime("%Y-%m-%d"), "matcont": MATCONT_SECONDS}
+    results["first run"], results["cold"] = {}, {}
+    for task in TASKS:
+        with tempfile.TemporaryDirectory() as cache:
+            results["first run"][task] = in_fresh_process(task, cache)
+            results["cold"][task] = in_fresh_process(task, cache)
+    model = paper_model("B27")
+    hopf = model.hopf()
+    window = dict(speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE)
+    continue_cycles(model, hopf, progress=False, **window)
+    clock = time.perf_counter()
+    branch = continue_cycles(model, hopf, progress=False, **window)
+    results["warm"] = {"branch": time.perf_counter() - clock, "legs": legs(model, hopf, window)}
+    results["profile"] = profile(lambda: continue_cycles(model, hopf, progress=False, **window))
+    numbers.paper_curve("LPC"), numbers.paper_curve("PD")  # compiled and cached: the next runs are warm
+    results["warm"]["fold curve"] = curve_legs(model, special_point("LPC", 1), "CPC")
+    results["warm"]["flip curve"] = curve_legs(model, numbers._start_of(numbers.parameter_set("paper"), "PD"),
+                                               "LPPD")
+    results["auto07p"] = auto07p_times(model, branch, quick)
+    return results
+
+
+def auto07p_times(model, branch, quick: bool) -> dict | None:
+    sys.path.insert(0, str(HERE))
+    import auto07p
+
+    if not auto07p.available():
+        return None
+    theirs = auto07p.continue_cycles(model, branch.points[3], speed_kmh=(100.0, 170.0))
+    out = {"branch": theirs.seconds, "special": theirs.special}
+    if not quick:
+        for kind, name in (("LPC", "fold curve"), ("PD", "flip curve")):
+            curve = auto07p.locus(theirs, kind)
+            out[name] = {"seconds": curve.seconds, "points": curve.points, "special": curve.special}
+    return out
+
+
+def report(results: dict) -> None:
+    print(f"machine: {results['machine']} ({results['date']})")
+    first, cold, warm = results["first run"]["branch"], results["cold"]["branch"], results["warm"]
+    auto = results.get("auto07p") or {}
+    print(f"§5.1 branch (Hopf point, five special points): first run {first['seconds']:.2f} s, cold "
+          f"{cold['seconds']:.2f} s, warm {warm['branch']:.2f} s" +
+          (f"; AUTO-07p {auto['branch']:.2f} s (warm/AUTO {warm['branch'] / auto['branch']:.2f}, "
+           f"cold/AUTO {cold['seconds'] / auto['branch']:.2f})" if auto else ""))
+    for name, seconds in warm["legs"].items():
+        print(f"  {name:28s} warm {seconds:7.3f} s   MATCONT {MATCONT_SECONDS[name]:6.1f} s   "
+              f"ratio {MATCONT_SECONDS[name] / seconds:6.0f} ×")
+    for curve, leg in (("fold curve", "CPC1 → CPC2 (fold curve)"), ("flip curve", "LPPD1 → LPPD2 (flip curve)")):
+        ours = warm[curve]
+        theirs = auto.get(curve)
+        print(f"{curve}: whole curve in the box {ours['whole curve']:.2f} s ({ours['points']} points)" +
+              (f"; AUTO-07p {theirs['seconds']:.2f} s ({theirs['points']} points), ratio "
+               f"{theirs['seconds'] / ours['whole curve']:.1f} ×" if theirs else ""))
+        print(f"  {leg:28s} warm {ours['leg']:7.3f} s   MATCONT {MATCONT_SECONDS[leg]:6.1f} s   "
+              f"ratio {MATCONT_SECONDS[leg] / ours['leg']:6.0f} ×")
+    print(f"fold and flip curves with the branch: first run {results['first run']['curves']['seconds']:.2f} s, "
+          f"cold {results['cold']['curves']['seconds']:.2f} s")
 
 
 def main() -> None:
-    print(f"machine: {machine()}")
-    for name, seconds in measure():
-        reference = MATCONT_SECONDS.get(name)
-        ratio = f"   MATCONT {reference:5.1f} s, ratio {reference / seconds:6.1f} ×" if reference else ""
-        print(f"{name:40s} {seconds:8.3f} s{ratio}")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="skip AUTO-07p's two-parameter loci")
+    parser.add_argument("--child", choices=sorted(TASKS), help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.child:
+        print(json.dumps(TASKS[args.child]()))
+        return
+    results = measure(args.quick)
+    report(results)
+    RESULTS.write_text(json.dumps(results, indent=1, ensure_ascii=False) + "\n")
+    print(f"written to {RESULTS.relative_to(HERE.parent)}")
 
 
 if __name__ == "__main__":

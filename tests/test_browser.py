@@ -1,9 +1,13 @@
-"""The rendered book, opened offline in headless Chromium (Debian's /usr/bin/chromium).
+"""The rendered book, opened offline in headless Chromium (Debian's /usr/bin/chromium), as a reader meets it.
 
-The book is built once for this module into a temporary folder, exactly as the
-README builds it.  The README runs this module on its own, after the parallel
-suite, so that the build's notebook kernels do not compete with nbval's.  Every request that is not to a local file is aborted and
-recorded; the test fails if a page asks for anything from the network.
+The book is built as the README builds it, into a temporary folder, unless
+``_build/html`` is newer than every source it was built from (then that build
+is checked).  The README runs this module on its own, after the parallel
+suite, so that the build's notebook kernels do not compete with nbval's.
+Every request that is not to a local file is aborted and recorded; a page
+fails if it asks the network for anything, logs a console error, shows raw
+Markdown (pipe tables, ``$…$``), has a table or output wider than its column
+at 1300 px, or an image that does not decode.
 """
 import shutil
 import subprocess
@@ -11,22 +15,34 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-CHAPTERS = ["01_introduction", "02_model", "03_hopf", "04_conicity", "05_cycles", "06_conclusions", "explorer",
-            "recovering_table1", "errata", "performance", "reproduction_report"]
+VIEWPORT = {"width": 1300, "height": 900}
+TOC = yaml.safe_load((ROOT / "_toc.yml").read_text())
+PAGES = [TOC["root"]] + [entry["file"] for entry in TOC["chapters"]]
+SLIDERS = ["book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2"]
+SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static/*", "book/_ext/*.py",
+           "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
+
+
+def newest_source() -> float:
+    return max(path.stat().st_mtime for pattern in SOURCES for path in ROOT.glob(pattern))
 
 
 @pytest.fixture(scope="module")
 def html(tmp_path_factory):
+    existing = ROOT / "_build" / "html"
+    if (existing / "index.html").exists() and (existing / "index.html").stat().st_mtime > newest_source():
+        return existing
     out = tmp_path_factory.mktemp("book")
     jupyter_book = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
-    build = subprocess.run([jupyter_book, "build", "-W", "-n", "--keep-going",
-                            "--path-output", str(out), str(ROOT)], capture_output=True, text=True, timeout=1800)
+    build = subprocess.run([jupyter_book, "build", "-W", "-n", "--keep-going", "--path-output", str(out), str(ROOT)],
+                           capture_output=True, text=True, timeout=3600)
     assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
     return out / "_build" / "html"
 
@@ -40,63 +56,101 @@ def browser():
         browser.close()
 
 
-def open_offline(browser, page_file: Path):
-    context = browser.new_context(offline=True)
-    page = context.new_page()
-    external = []
+class Offline:
+    """A page opened from disk with the network cut off, recording what it asked for and what it logged."""
 
-    def route(request):
-        if request.request.url.startswith("file://"):
-            request.continue_()
+    def __init__(self, browser, page_file: Path):
+        self.context = browser.new_context(offline=True, viewport=VIEWPORT)
+        self.page = self.context.new_page()
+        self.external, self.errors = [], []
+        self.page.on("console", lambda message: message.type == "error" and self.errors.append(message.text))
+        self.page.on("pageerror", lambda error: self.errors.append(str(error)))
+        self.page.route("**/*", self._route)
+        self.page.goto(page_file.as_uri())
+        self.page.wait_for_load_state("load")
+
+    def _route(self, route):
+        if route.request.url.startswith("file://"):
+            route.continue_()
         else:
-            external.append(request.request.url)
-            request.abort()
+            self.external.append(route.request.url)
+            route.abort()
 
-    page.route("**/*", route)
-    page.goto(page_file.as_uri())
-    page.wait_for_load_state("load")
-    return context, page, external
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.context.close()
 
 
-@pytest.mark.parametrize("chapter", CHAPTERS)
-def test_page_loads_offline_with_maths_and_figures(browser, html, chapter):
-    context, page, external = open_offline(browser, html / "book" / f"{chapter}.html")
-    try:
-        assert external == [], f"{chapter} asked the network for {external}"
+WIDER_THAN_COLUMN = """() => {
+  const column = document.querySelector("article.bd-article") || document.querySelector("main");
+  const limit = column.getBoundingClientRect().right + 1;
+  const wide = [];
+  for (const el of document.querySelectorAll("article table, article div.cell_output, article img, article pre")) {
+    const box = el.getBoundingClientRect();
+    const scrolls = el.scrollWidth > el.clientWidth + 1 && getComputedStyle(el).overflowX !== "visible";
+    if (box.right > limit || scrolls) wide.push(el.tagName + "." + el.className + " " + Math.round(box.width) + " px");
+  }
+  return wide;
+}"""
+
+RAW_MARKDOWN = """() => {
+  const text = [];
+  const walker = document.createTreeWalker(document.querySelector("article"), NodeFilter.SHOW_TEXT);
+  while (walker.nextNode()) {
+    const node = walker.currentNode, parent = node.parentElement;
+    if (parent.closest("pre, code, mjx-container, script, style, .math")) continue;
+    text.push(node.textContent);
+  }
+  return text.join("\\n");
+}"""
+
+
+@pytest.mark.parametrize("page_name", PAGES)
+def test_page_reads_well_offline(browser, html, page_name):
+    with Offline(browser, html / f"{page_name}.html") as view:
+        page = view.page
         if page.locator("div.math, span.math").count():
             page.wait_for_selector("mjx-container", state="attached", timeout=20000)
+            page.wait_for_timeout(500)
             assert page.locator("mjx-container").count() >= page.locator("div.math").count()
             assert page.locator("mjx-merror").count() == 0
-        images = page.locator("img")
+        images = page.locator("article img")
         for k in range(images.count()):
-            loaded = images.nth(k).evaluate("img => img.complete && img.naturalWidth > 0")
-            assert loaded, f"{chapter}: image {images.nth(k).get_attribute('src')[:80]} did not load"
-    finally:
-        context.close()
+            decoded = images.nth(k).evaluate("img => img.complete && img.naturalWidth > 0")
+            assert decoded, f"{page_name}: image {images.nth(k).get_attribute('src')[:80]} did not decode"
+        text = page.evaluate(RAW_MARKDOWN)
+        assert "|---" not in text and "| ---" not in text, f"{page_name}: a Markdown table shows as raw text"
+        raw_maths = [line for line in text.splitlines() if line.count("$") >= 2]
+        assert raw_maths == [], f"{page_name}: raw $…$ in the text: {raw_maths[:3]}"
+        assert page.evaluate(WIDER_THAN_COLUMN) == [], f"{page_name}: wider than its column at 1300 px"
+        assert view.external == [], f"{page_name} asked the network for {view.external}"
+        assert view.errors == [], f"{page_name} logged console errors: {view.errors}"
 
 
-@pytest.mark.parametrize("chapter", ["02_model", "03_hopf", "04_conicity", "05_cycles"])
-def test_slider_changes_the_figure(browser, html, chapter):
-    context, page, external = open_offline(browser, html / "book" / f"{chapter}.html")
-    try:
-        player = page.locator("div.animation").first
+@pytest.mark.parametrize("page_name", SLIDERS)
+def test_slider_changes_the_figure(browser, html, page_name):
+    with Offline(browser, html / f"{page_name}.html") as view:
+        player = view.page.locator("div.animation").first
         slider = player.locator("input[type=range]").first
         frame = player.locator("img").first
         before = frame.get_attribute("src")
-        slider.evaluate("s => { s.value = s.max; s.dispatchEvent(new Event('input')); s.dispatchEvent(new Event('change')); }")
-        page.wait_for_timeout(300)
-        assert frame.get_attribute("src") != before, f"moving the slider in {chapter} did not change the figure"
-        assert external == []
-    finally:
-        context.close()
+        slider.evaluate("s => { s.value = s.max; s.dispatchEvent(new Event('input')); "
+                        "s.dispatchEvent(new Event('change')); }")
+        view.page.wait_for_timeout(300)
+        assert frame.get_attribute("src") != before, f"moving the slider in {page_name} did not change the figure"
 
 
-def test_reproduction_report_is_complete(browser, html):
-    from wheelset import registry
+def test_reproduction_report_lists_every_number(browser, html):
+    from wheelset.reproduction import registry
 
-    context, page, _ = open_offline(browser, html / "book" / "reproduction_report.html")
-    try:
-        rows = page.locator("table.reproduction-report tbody tr")
+    with Offline(browser, html / "book" / "reproduction_report.html") as view:
+        rows = view.page.locator("table.report tbody tr")
         assert rows.count() == len(registry.load())
-    finally:
-        context.close()
+        links = view.page.locator("table.report a")
+        for k in range(links.count()):
+            target = links.nth(k).get_attribute("href")
+            page_file, _, label = target.partition("#")
+            assert (html / "book" / page_file).exists(), target
+            assert label and f'id="{label}"' in (html / "book" / page_file).read_text(), target

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics import cycles, minaug
+from wheelset.numerics import cycles, examples, minaug
 from wheelset.numerics.field import SymbolicVectorField, contract
 from wheelset.numerics.flow import Flow
 from wheelset.numerics.normal_form import first_lyapunov_coefficient, second_lyapunov_coefficient
@@ -40,9 +40,7 @@ def test_cusp_of_cycles_and_its_coefficient():
     ξ = −(k/ω0)η, a = 0, and dξ/dt = −(k/ω0)η̇ = −2ρ0(ω0/k)²ξ³ + O(ξ⁴): c = −2ρ0ω0²/k² = −1/k².
     """
     k = 0.5
-    g = a + b * (x ** 2 + y ** 2) + sp.Rational(3, 2) * (x ** 2 + y ** 2) ** 2 - (x ** 2 + y ** 2) ** 3
-    rhs, _ = radial(g, k, sp.Rational(1, 2))
-    flow = Flow(SymbolicVectorField(rhs, (x, y), (a, b)))
+    flow = Flow(examples.exact_cusp(k))
     shooting = Shooting(flow)
     rho = 0.8  # a fold at ρ = 0.8: β2 = 3ρ² − 3ρ, β1 = 1.5ρ² − 2ρ³
     beta2, beta1 = 3 * rho ** 2 - 3 * rho, 1.5 * rho ** 2 - 2 * rho ** 3

@@ -4,7 +4,7 @@ import pytest
 import sympy as sp
 
 from wheelset.continuation import continue_cycles, cycle_at
-from wheelset.numerics import cycles
+from wheelset.numerics import cycles, examples
 from wheelset.numerics.field import SymbolicVectorField
 from wheelset.numerics.flow import Flow, IntegrationError
 from wheelset.numerics.hopf import locate_hopf
@@ -19,32 +19,20 @@ x, y, z, mu = sp.symbols("x y z mu")
 def fold_system():
     """ẋ = xg − yw, ẏ = yg + xw, g = μ + 2ρ − ρ², w = 1 + k(ρ − 1): fold of cycles at μ = −1, T = 2π, b = 2/k."""
     k = 0.5
-    rho = x ** 2 + y ** 2
-    g, w = mu + 2 * rho - rho ** 2, 1 + k * (rho - 1)
-    field = SymbolicVectorField([x * g - y * w, y * g + x * w], (x, y), (mu,))
+    field = examples.exact_fold(k)
     return field, Flow(field), k
 
 
 def half_twist_field(rate, c):
-    """A half-twisting plane around the unit circle: u̇ = rate·u + cu³, ẇ = −w, θ̇ = 1 (multiplier −e^{2π rate})."""
-    X, Y, Z = sp.symbols("X Y Z")
-    rho = sp.sqrt(X ** 2 + Y ** 2)
-    C, S = X / rho, Y / rho
-    a, b = rho - 1, Z
-    cos2, sin2, sincos = (1 + C) / 2, (1 - C) / 2, S / 2
-    u_cos, u_sin = a * cos2 + b * sincos, a * sincos + b * sin2
-    w_sin, w_cos = -a * sin2 + b * sincos, -a * sincos + b * cos2
-    u2 = a ** 2 * cos2 + 2 * a * b * sincos + b ** 2 * sin2
-    adot = (rate + c * u2) * u_cos + w_sin - b / 2
-    bdot = (rate + c * u2) * u_sin - w_cos + a / 2
-    return SymbolicVectorField([adot * C - (1 + a) * S, adot * S + (1 + a) * C, bdot], (X, Y, Z), (mu,))
+    """A half-twisting plane around the unit circle (``examples.half_twist``) with the parameter μ."""
+    return examples.half_twist(rate, c, (mu,))
 
 
 @pytest.fixture(scope="module")
 def flip_system():
     """rate = μ: a flip at μ = 0."""
     c = 0.7
-    return Flow(half_twist_field(mu, c)), c
+    return Flow(examples.exact_flip(c)), c
 
 
 def test_exact_fold_of_cycles(fold_system):

@@ -5,16 +5,10 @@ import sympy as sp
 
 from wheelset.numerics.hopf import hopf_point_at, locate_hopf
 from wheelset.numerics.normal_form import NotSimpleHopfError, first_lyapunov_coefficient
+from wheelset.numerics.examples import stuart_landau
 from wheelset.numerics.field import SymbolicVectorField
 
 x, y, z = sp.symbols("x y z")
-
-
-def stuart_landau(c3, mu, nu):
-    r = sp.Symbol("r")
-    rho = x ** 2 + y ** 2
-    return SymbolicVectorField([r * x - nu * y - rho * (c3 * x - mu * y),
-                                r * y + nu * x - rho * (c3 * y + mu * x)], (x, y), (r,))
 
 
 @pytest.mark.parametrize("c3, mu, nu", [(1.0, 0.0, 1.0), (-0.7, 2.0, 3.5), (2.5, -1.0, 0.2)])

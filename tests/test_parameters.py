@@ -9,21 +9,23 @@ from wheelset.parameters import Parameters
 from wheelset.reproduction.reconstruction import constraint_residuals, family_member
 
 
-def test_paper_parameters_reproduce_the_reconstruction():
+def test_the_stored_reconstruction_is_read_back():
     data = json.loads(resources.files("wheelset.data").joinpath("table1_reconstruction.json").read_text())
-    P = Parameters.paper()
+    P = Parameters.reconstruction()
     assert P.coefficients == pytest.approx(data["a"], rel=1e-12)
     assert P.m == pytest.approx(data["m"])
     assert (P.r0, P.b) == (0.46, 0.7465)
 
 
 def test_reconstruction_is_a_member_of_the_family():
-    """The stored Table 1 satisfies Table 2 (to its lower bound) and the three Hopf values, and refits to itself."""
-    P = Parameters.paper()
-    residuals = constraint_residuals(P.coefficients, P.m)
-    assert np.abs(residuals[:8]).max() < 0.95  # A3 and A4 cannot do better (fit_table2)
-    assert np.abs(residuals[8:]).max() < 0.05
-    assert P.a1 < P.a5  # the branch p < 0 of eq.(8)
+    """Both stored Table 1s satisfy Table 2 (to its lower bound) and the three Hopf values; the reconstruction
+    refits to itself (the calibrated one at its own q, see test_calibration)."""
+    for P in (Parameters.reconstruction(), Parameters.calibrated()):
+        residuals = constraint_residuals(P.coefficients, P.m)
+        assert np.abs(residuals[:8]).max() < 1.0  # A3 and A4 cannot do better than 0.9 (fit_table2)
+        assert np.abs(residuals[8:]).max() < 0.05
+        assert P.a1 < P.a5  # the branch p < 0 of eq.(8)
+    P = Parameters.reconstruction()
     member = family_member(P.r0 * P.b, P)
     assert member.coefficients == pytest.approx(P.coefficients, rel=1e-6)
     assert member.m == pytest.approx(P.m, rel=1e-6)

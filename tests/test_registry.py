@@ -1,4 +1,5 @@
 import json
+import os
 import re
 from pathlib import Path
 
@@ -37,8 +38,11 @@ def test_check_fails_on_contradiction():
         registry.check("table2.vb.A3", 238.9269914)
     with pytest.raises(RegistryMismatch, match="accounts for"):
         registry.check("table2.vb.A3", 239.0)
-    with pytest.raises(RegistryMismatch, match="pending"):
-        registry.check("s52.cpc1.speed", 148.2688)
+    with pytest.raises(RegistryMismatch, match="benchmark"):
+        registry.check("s52.cpc.elapsed", 102.4)
+    with pytest.raises(RegistryMismatch, match="exceeds"):
+        registry.check("s52.fig7a.max_amplitude", 6.6)  # an upper bound: 6.6 mm > 6 mm
+    assert registry.check("s52.fig7a.max_amplitude", 2.0).within_tolerance
 
 
 def test_every_chapter_named_in_the_registry_exists():
@@ -72,8 +76,15 @@ INPUTS = {
 
 
 def test_registry_lists_exactly_the_numbers_the_paper_prints():
-    """Every decimal number in the paper's text is an input or a registry entry, and vice versa."""
-    assert PAPER.is_file(), f"the paper's text is expected at {PAPER}"
+    """Every decimal number in the paper's text is an input or a registry entry, and vice versa.
+
+    The text is the project's copy of the paper, kept beside the repository (``../shared/paper``), not in
+    it: a clone elsewhere does not have it and skips this test; on CI (``CI=true``) it is always there.
+    """
+    if not PAPER.is_file():
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"the paper's text is expected at {PAPER} on CI")
+        pytest.skip(f"the paper's text is not beside this clone ({PAPER}); see the README")
     text = PAPER.read_text(encoding="utf-8").replace("−", "-")
     printed = set(re.findall(r"(?<![\w.])-?\d+\.\d+(?![\w.])", text))
     registered = {n.printed for n in registry.load().values() if "." in n.printed}

@@ -108,6 +108,27 @@ def track(model: WheelsetModel, special_point: SpecialCycle, f11_mn, speed_kmh, 
                           curve.status, curve.message)
 
 
+def crossings(curve, *, f11_mn: float | None = None, speed_kmh: float | None = None) -> list[tuple[float, float]]:
+    """Where a curve of ``track`` crosses the line f11 = ``f11_mn`` (or v = ``speed_kmh``): [(km/h, MN), ...].
+
+    Each crossing is interpolated by cubics in the point index through the four points around it (the
+    curve's steps are long where it is straight, so a chord can miss by a fraction of a km/h).
+    """
+    if (f11_mn is None) == (speed_kmh is None):
+        raise ValueError("give exactly one of f11_mn and speed_kmh")
+    xy = np.array([[p.speed_kmh, p.f11_mn] for p in curve.points])
+    along, value = (1, f11_mn) if f11_mn is not None else (0, speed_kmh)
+    out = []
+    for i in np.flatnonzero((xy[:-1, along] - value) * (xy[1:, along] - value) <= 0):
+        if xy[i, along] == xy[i + 1, along]:
+            continue
+        window = np.arange(max(i - 1, 0), min(i + 3, len(xy)))
+        fits = [np.polynomial.Polynomial.fit(window, xy[window, k], len(window) - 1) for k in (0, 1)]
+        s = brentq(lambda t: fits[along](t) - value, i, i + 1)
+        out.append((float(fits[0](s)), float(fits[1](s))))
+    return out
+
+
 @dataclass(frozen=True)
 class HopfCurvePoint:
     """A Hopf point of O at one f11: the closed-form speed and the eigenvalue check."""

@@ -112,10 +112,11 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, speed_kmh, *, s
     return wheelset_branch(branch)
 
 
-def cycle_at(model: WheelsetModel, near, speed_kmh: float) -> Cycle:
-    """The cycle at exactly ``speed_kmh``, corrected by shooting from a nearby cycle ``near`` of a branch."""
+def cycle_at(model: WheelsetModel, near, speed_kmh: float, other=None) -> Cycle:
+    """The cycle at exactly ``speed_kmh``, corrected by shooting from a nearby cycle ``near`` of a branch
+    (or from the interpolation between ``near`` and its neighbour ``other`` across ``speed_kmh``)."""
     lo, _ = check_speed_range((speed_kmh, speed_kmh + 1.0))
-    return _as(Cycle, cycles.cycle_at(model.flow, near, kmh_to_ms(lo), SPEED))
+    return _as(Cycle, cycles.cycle_at(model.flow, near, kmh_to_ms(lo), SPEED, other=other))
 
 
 def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, speed_kmh, *, amplitude: float = 2e-4,

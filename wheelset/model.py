@@ -32,13 +32,8 @@ from .conicity import type_b
 from .numerics import hopf as generic_hopf
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
-from .parameters import Parameters, check_creep_coefficient
+from .parameters import DELTA1, DELTA2, Parameters, check_creep_coefficient  # noqa: F401 (DELTA1/2 re-exported)
 from .units import check_range, kmh_to_ms, mn_to_n, ms_to_kmh
-
-DELTA1 = -1.6e11
-"""Cubic coefficient δ1 of the lateral force F_T of eq.(26), N/m³."""
-DELTA2 = 1.6e15
-"""Quintic coefficient δ2 of the lateral force F_T of eq.(26), N/m⁵."""
 
 SPEED = 0
 F11 = 1
@@ -87,10 +82,14 @@ class HopfPoint(generic_hopf.HopfPoint):
 
 
 class WheelsetModel:
-    """Eq.(3) (``lateral_force=False``) or eq.(26) (``lateral_force=True``) for a parameter set and a conicity."""
+    """Eq.(3) (``lateral_force=False``) or eq.(26) (``lateral_force=True``) for a parameter set and a conicity.
+
+    With the lateral force, F_T's coefficients are the parameter set's ``delta1`` and ``delta2``
+    unless given here (N/m³, N/m⁵).
+    """
 
     def __init__(self, parameters: Parameters | None = None, conicity=None,
-                 lateral_force: bool = False, delta1: float = DELTA1, delta2: float = DELTA2):
+                 lateral_force: bool = False, delta1: float | None = None, delta2: float | None = None):
         if parameters is not None and not isinstance(parameters, Parameters):
             raise TypeError(f"parameters must be a Parameters object (e.g. Parameters.paper()), "
                             f"got {type(parameters).__name__} {parameters!r}")
@@ -100,8 +99,9 @@ class WheelsetModel:
             raise TypeError("conicity must be a GaussianSum or ExpressionConicity (it needs a formula "
                             f"for exact derivatives), got {type(self.conicity).__name__}")
         self.lateral_force = bool(lateral_force)
-        self.delta1 = float(delta1) if lateral_force else 0.0
-        self.delta2 = float(delta2) if lateral_force else 0.0
+        P = self.parameters
+        self.delta1 = float(P.delta1 if delta1 is None else delta1) if lateral_force else 0.0
+        self.delta2 = float(P.delta2 if delta2 is None else delta2) if lateral_force else 0.0
         self.field, self._conicity_values = self._build_field()
 
     def _build_field(self):
@@ -196,11 +196,13 @@ class WheelsetModel:
         return np.array(amplitudes)
 
     def simulate(self, x0, speed: float, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
-                 f11_mn: float | None = None):
+                 f11_mn: float | None = None, max_displacement: float | None = None):
         """Integrate from ``x0`` for ``t_end`` > 0 seconds at ``speed`` (m/s), with scipy's LSODA.
 
         A different integrator from the shooting's own (an independent check).
-        Returns scipy's solution object; ``.t`` and ``.y`` sample ``samples`` times.
+        Returns scipy's solution object; ``.t`` and ``.y`` sample ``samples`` times.  With
+        ``max_displacement`` (m) the run stops where |y| first reaches it (e.g. the range over which the
+        conicity is fitted): ``.status`` is then 1 and ``.t_events[0]`` holds the time.
         """
         f11 = None if f11_mn is None else mn_to_n(f11_mn, "f11_mn")
         p = self.parameter_vector(speed, f11)
@@ -211,11 +213,19 @@ class WheelsetModel:
                              f"got {t_end!r}")
         if int(samples) != samples or samples < 2:
             raise ValueError(f"samples must be a whole number ≥ 2, got {samples!r}")
+        events = None
+        if max_displacement is not None:
+            if not isinstance(max_displacement, (int, float)) or not 0 < max_displacement < math.inf:
+                raise ValueError(f"max_displacement must be a positive number of metres, got {max_displacement!r}")
+
+            def events(t, x):
+                return abs(x[0]) - max_displacement
+            events.terminal = True
         field = self.field
         result = solve_ivp(lambda t, x: field.rhs(x, p), (0.0, float(t_end)), x0,
-                           method="LSODA", jac=lambda t, x: field.jacobian(x, p),
+                           method="LSODA", jac=lambda t, x: field.jacobian(x, p), events=events,
                            t_eval=np.linspace(0.0, float(t_end), int(samples)), rtol=rtol, atol=atol)
-        if not result.success:
+        if result.status < 0:
             raise RuntimeError(f"time integration failed at speed {ms_to_kmh(speed):g} km/h: {result.message}")
         return result
 

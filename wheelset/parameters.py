@@ -5,12 +5,22 @@ All quantities are SI.  The model of eq.(3) depends on them only through
 divided by it).
 
 Table 1's values were lost from our copy of the paper (see the book's page
-"Recovering Table 1").  ``Parameters.paper()`` is a *reconstruction*: the
-member of a one-parameter family of ``(a1..a7, m)`` that reproduces Table 2
-(to its lower bound) and the three Hopf coefficients of §4.2 and §5 in
-MATCONT's convention, on the branch ``a1 < a5`` of eq.(8), at the family
-coordinate ``r0·b`` given by the standard ``r0 = 0.46 m`` and ``b = 0.7465 m``
-(not fitted to anything in §5), with ``L = 1 m`` (only ``k1x·L²`` enters).
+"Recovering Table 1").  Two stand-ins are stored, by name:
+
+* ``Parameters.reconstruction()``: the member of a one-parameter family of
+  ``(a1..a7, m)`` that reproduces Table 2 (to its lower bound) and the three
+  Hopf coefficients of §4.2 and §5 in MATCONT's convention, on the branch
+  ``a1 < a5`` of eq.(8), at the family coordinate ``r0·b`` given by the
+  standard ``r0 = 0.46 m`` and ``b = 0.7465 m``, with q of eq.(8) at its
+  Table 2 optimum and δ2 as printed; ``L = 1 m`` (only ``k1x·L²`` enters).
+* ``Parameters.calibrated()``: the same family, with the three directions
+  those numbers leave soft (r0·b, q, δ2/δ1) fitted to the three §5.1 numbers
+  declared as inputs (LPC1, LPC2, PD1; ``reproduction.calibration``).
+
+``Parameters.paper()`` is the calibrated set: it reproduces everything the
+reconstruction does, three more numbers by construction, and it moves every
+independent §5 prediction we compare closer to the paper (the book's
+calibration table); the reconstruction stays available for comparison.
 """
 from __future__ import annotations
 
@@ -20,6 +30,12 @@ from dataclasses import dataclass, fields
 from importlib import resources
 
 RECONSTRUCTION_FILE = "table1_reconstruction.json"
+CALIBRATION_FILE = "table1_calibrated.json"
+
+DELTA1 = -1.6e11
+"""Cubic coefficient δ1 of the lateral force F_T of eq.(26) as printed, N/m³."""
+DELTA2 = 1.6e15
+"""Quintic coefficient δ2 of the lateral force F_T of eq.(26) as printed, N/m⁵."""
 
 CREEP_RANGE_N = (1e4, 1e8)
 """Physical range of a creep coefficient (N): from the §5.2 scans (0.29 MN) to far above any wheelset's."""
@@ -62,12 +78,18 @@ class Parameters:
     """Longitudinal creep coefficient, N."""
     f22: float
     """Lateral creep coefficient, N."""
+    delta1: float = DELTA1
+    """Cubic coefficient δ1 of the lateral wheel–rail force F_T = δ1 y³ + δ2 y⁵ of eq.(26), N/m³."""
+    delta2: float = DELTA2
+    """Quintic coefficient δ2 of F_T, N/m⁵ (printed to two digits; the calibration frees δ2/δ1)."""
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"parameter {f.name} must be a finite number, got {value!r}")
+            if f.name in ("delta1", "delta2"):
+                continue
             if f.name == "k1x":
                 if value < 0:
                     raise ValueError(f"stiffness k1x must be >= 0, got {value}")
@@ -121,7 +143,8 @@ class Parameters:
         return Parameters(**values)
 
     @classmethod
-    def from_coefficients(cls, a, m: float, b: float, r0: float, L: float = 1.0) -> "Parameters":
+    def from_coefficients(cls, a, m: float, b: float, r0: float, L: float = 1.0, delta1: float = DELTA1,
+                          delta2: float = DELTA2) -> "Parameters":
         """Physical parameters whose eq.(4) coefficients are ``a = (a1..a7)``.
 
         ``m``, ``b``, ``r0`` and ``L`` cannot be recovered from ``a`` and are
@@ -133,11 +156,30 @@ class Parameters:
         W = a2 * m * b
         J = W * b / a6
         return cls(m=m, J=J, k1x=a5 * J / L ** 2, k1y=a1 * m, b=b, L=L, W=W, r0=r0,
-                   f11=a7 * J / (2 * b ** 2), f22=a3 * m / 2)
+                   f11=a7 * J / (2 * b ** 2), f22=a3 * m / 2, delta1=delta1, delta2=delta2)
+
+    @classmethod
+    def stored(cls, name: str) -> "Parameters":
+        """A parameter set stored in ``wheelset/data`` (``RECONSTRUCTION_FILE`` or ``CALIBRATION_FILE``)."""
+        data = json.loads(resources.files("wheelset.data").joinpath(name).read_text())
+        return cls.from_coefficients(data["a"], data["m"], data["b"], data["r0"], data["L"],
+                                     data.get("delta1", DELTA1), data.get("delta2", DELTA2))
+
+    @classmethod
+    def reconstruction(cls) -> "Parameters":
+        """The reconstruction of Table 1 fitted to Table 2 and the three Hopf values only (r0 = 0.46 m).
+
+        Kept by name: the results of the book before the calibration are these.
+        """
+        return cls.stored(RECONSTRUCTION_FILE)
+
+    @classmethod
+    def calibrated(cls) -> "Parameters":
+        """The reconstruction with its three soft directions (r0·b, q of eq.(8), δ2/δ1) fitted to the
+        declared §5.1 inputs LPC1, LPC2 and PD1 (``reproduction.calibration``)."""
+        return cls.stored(CALIBRATION_FILE)
 
     @classmethod
     def paper(cls) -> "Parameters":
-        """The best known stand-in for Table 1 (a reconstruction; see module docstring)."""
-        text = resources.files("wheelset.data").joinpath(RECONSTRUCTION_FILE).read_text()
-        data = json.loads(text)
-        return cls.from_coefficients(data["a"], data["m"], data["b"], data["r0"], data["L"])
+        """The best known stand-in for Table 1: ``calibrated()`` (see the module docstring)."""
+        return cls.calibrated()

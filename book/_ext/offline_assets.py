@@ -1,4 +1,4 @@
-"""Sphinx extension: serve MathJax from the build itself, so the book works offline.
+"""Sphinx extension: serve MathJax from the build itself, so the book works offline; load each script once.
 
 MathJax comes from the npm registry (``book/vendor/package.json``, installed
 with ``npm ci --prefix book/vendor``) and is copied to ``<html>/vendor/mathjax``,
@@ -26,7 +26,21 @@ def check_mathjax(app):
         raise ExtensionError(f"MathJax is not vendored ({MATHJAX} missing): run `npm ci --prefix book/vendor` first")
 
 
+def unique_scripts(app, pagename, templatename, context, doctree):
+    """Drop repeated scripts: sphinx-thebe adds its inline ``const THEBE_JS_URL`` each time the environment is
+    read, and a second copy is a console error on every page."""
+    seen, unique = set(), []
+    for script in context.get("script_files", []):
+        key = (str(script), tuple(sorted(getattr(script, "attributes", {}).items())))
+        if key not in seen:
+            seen.add(key)
+            unique.append(script)
+    if "script_files" in context:
+        context["script_files"] = unique
+
+
 def setup(app):
     app.connect("builder-inited", check_mathjax)
+    app.connect("html-page-context", unique_scripts)
     app.connect("build-finished", copy_mathjax)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

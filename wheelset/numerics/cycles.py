@@ -267,16 +267,24 @@ def from_period_doubling(flow: Flow, pd: SpecialCycle, parameter_index: int, par
 
 
 def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: int, segments: int | None = None,
-             amplitude_component: int = 0) -> CyclePoint:
+             amplitude_component: int = 0, other: CyclePoint | None = None) -> CyclePoint:
     """The cycle at exactly ``parameter``, corrected by shooting from the nearby branch point ``near``.
 
     For comparisons at a given parameter (e.g. with time integration) without
-    interpolating along the branch.  Raises ``ShootingError`` if Newton fails.
+    interpolating along the branch.  With ``other``, a neighbour of ``near``
+    on the branch on the far side of ``parameter``, Newton starts from the
+    linear interpolation between the two (needed for strongly unstable
+    cycles, whose Newton basin is small).  Raises ``ShootingError`` if Newton fails.
     """
     p = np.array(near.orbit.parameters, dtype=float)
     p[parameter_index] = parameter
     shooting = Shooting(flow, len(near.orbit.points) if segments is None else segments)
-    orbit = shooting.correct(near.orbit.state, near.period, p)
+    state, period = near.orbit.state, near.period
+    if other is not None and other.parameter != near.parameter:
+        t = (parameter - near.parameter) / (other.parameter - near.parameter)
+        state = (1 - t) * near.orbit.state + t * other.orbit.state
+        period = (1 - t) * near.period + t * other.period
+    orbit = shooting.correct(state, period, p)
     runs = shooting.runs(orbit.points, orbit.period, p, track=amplitude_component)
     amplitude = shooting.amplitude(orbit.points, orbit.period, p, runs, amplitude_component)
     return CyclePoint(float(parameter), orbit.period, amplitude, orbit.multipliers, orbit.stable, orbit)

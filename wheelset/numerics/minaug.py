@@ -527,7 +527,7 @@ class GeneralisedFlip(ev.Event):
 
     def value(self, problem, state) -> float:
         try:
-            return flip_coefficients(problem.flow, problem.orbit(state.evaluation)).rescaled
+            return flip_coefficients(problem.flow, problem.orbit(state.evaluation), extrapolate=False).rescaled
         except (NormalFormError, np.linalg.LinAlgError, RuntimeError):
             return np.nan
 

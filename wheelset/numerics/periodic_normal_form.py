@@ -119,14 +119,15 @@ class PoincareMap:
         B_vv = self.second_derivative(v)[0] if B_vv is None else B_vv
         return 0.5 * (self.second_derivative(u + v)[0] - B_uu - B_vv)
 
-    def third_derivative(self, v, relative_step: float = 1e-4) -> np.ndarray:
-        """``P'''[v, v, v]``: central differences of P''[v, v] along v, Richardson-extrapolated to O(ε⁴)."""
+    def third_derivative(self, v, relative_step: float = 1e-4, extrapolate: bool = True) -> np.ndarray:
+        """P'''[v, v, v]: central differences of P''[v, v] along v, Richardson-extrapolated to O(ε⁴)
+        (or, with ``extrapolate=False``, the plain O(ε²) difference: half the work, for sign tests)."""
         def central(eps):
             return (self.second_derivative(v, self.orbit.state + eps * v)[0]
                     - self.second_derivative(v, self.orbit.state - eps * v)[0]) / (2 * eps)
 
         eps = relative_step * max(np.abs(self.orbit.points).max(), 1e-12)
-        return (4 * central(eps / 2) - central(eps)) / 3
+        return (4 * central(eps / 2) - central(eps)) / 3 if extrapolate else central(eps)
 
 
 def critical_vectors(A: np.ndarray, multiplier: float, flow_direction: np.ndarray):
@@ -185,15 +186,15 @@ class FlipCoefficients:
     """c with ∫₀ᵀ|v0(t)|²dt = 1: independent of the section point and of the time scale (= rescaled / T)."""
 
 
-def flip_coefficients(flow: Flow, orbit: PeriodicOrbit) -> FlipCoefficients:
-    """Normal-form coefficients at a period-doubling (flip) of cycles."""
+def flip_coefficients(flow: Flow, orbit: PeriodicOrbit, extrapolate: bool = True) -> FlipCoefficients:
+    """Normal-form coefficients at a period-doubling (flip) of cycles (``extrapolate``: see ``third_derivative``)."""
     poincare = PoincareMap(flow, orbit)
     A = poincare.jacobian()
     v, w, _ = critical_vectors(A, -1.0, poincare.normal)
     B_vv, _ = poincare.second_derivative(v)
     h2 = poincare.projector(poincare.normal) @ np.linalg.solve(np.eye(len(v)) - A, B_vv)
     B_vh = poincare.mixed_second_derivative(v, h2, B_uu=B_vv)
-    c_map = float(w @ poincare.third_derivative(v) / 6 + w @ B_vh / 2)
+    c_map = float(w @ poincare.third_derivative(v, extrapolate=extrapolate) / 6 + w @ B_vh / 2)
 
     values, right = np.linalg.eig(orbit.monodromy)
     v0 = np.real(right[:, int(np.argmin(np.abs(values + 1.0)))])

@@ -196,27 +196,38 @@ def branch_frames(model, branch, frames: int = 16) -> str:
     return _player(fig, update, len(chosen))
 
 
-def f11_frames(model, factors, speed_kmh=(100.0, 160.0), max_amplitude=0.008) -> str:
-    """Slider over f11: the one-parameter slice of the (v, f11) diagram, Hopf point and cycle branch.
+def f11_frames(model, f11_values_mn, diagram=None, speed_kmh=(100.0, 160.0), max_amplitude=0.008) -> str:
+    """Slider over f11 (MN): the one-parameter slice of the (v, f11) diagram, its Hopf point and branch of cycles.
 
-    Each branch stops at ``max_amplitude`` (m), the 8 mm of §5.
+    With ``diagram = (hopf_curve, fold_parts, flip_curve, special)`` Fig.6 is drawn beside the slice, with the
+    slice's f11 marked.  Each branch stops at ``max_amplitude`` (m), the 8 mm of §5.
     """
     from ..continuation import continue_cycles
 
     slices = []
-    for factor in factors:
-        hopf = model.hopf(f11_mn=factor * model.parameters.f11 / 1e6)
-        slices.append((factor, hopf, continue_cycles(model, hopf, speed_kmh=speed_kmh, max_amplitude=max_amplitude,
-                                                     coefficients=False, progress=False)))
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=FRAME_DPI)
+    for f11 in f11_values_mn:
+        hopf = model.hopf(f11_mn=f11)
+        slices.append((f11, hopf, continue_cycles(model, hopf, speed_kmh=speed_kmh, max_amplitude=max_amplitude,
+                                                  coefficients=False, progress=False)))
+    if diagram is None:
+        fig, right = plt.subplots(figsize=(7, 4.2), dpi=FRAME_DPI)
+        left = None
+    else:
+        fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.8), dpi=FRAME_DPI)
 
     def update(k):
-        ax.clear()
-        factor, hopf, branch = slices[k]
-        figures.cycle_branch(ax, branch, hopf)
-        ax.set_xlim(*speed_kmh), ax.set_ylim(0, 1e3 * max_amplitude + 0.5)
-        folds = ", ".join(f"{s.kind} {s.speed_kmh:.2f}" for s in branch.special) or "none"
-        ax.set_title(f"f11 = {factor:.2f} × Table 1: Hopf {hopf.speed_kmh:.2f} km/h; {folds}", fontsize=9)
+        right.clear()
+        f11, hopf, branch = slices[k]
+        figures.cycle_branch(right, branch, hopf, legend=False)
+        right.set_xlim(*speed_kmh), right.set_ylim(0, 1e3 * max_amplitude + 0.5)
+        found = ", ".join(f"{s.kind} {s.speed_kmh:.1f}" for s in branch.special) or "no fold or flip"
+        right.set_title(f"f₁₁ = {f11:.3f} MN: Hopf {hopf.speed_kmh:.1f} km/h; {found}", fontsize=9)
+        if left is not None:
+            left.clear()
+            figures.codim2_diagram(left, *diagram, labels=False, legend=False)
+            left.axhline(f11, color="0.3", lw=0.8, ls=":")
+            left.set_xlim(*speed_kmh), left.set_ylim(1.0, 1.8)
+            left.set_title("Fig. 6 near the slice", fontsize=9)
         fig.tight_layout()
 
     return _player(fig, update, len(slices))

@@ -1,4 +1,4 @@
-"""Recovering Table 1: what Table 2 and the Hopf values determine (see ``shared/paper/TABLE1.md``).
+"""Recovering Table 1: what Table 2 and the Hopf values determine, and which conventions admit a Table 1.
 
 Eq.(8) depends on the parameters only through four combinations.  With
 ``c = r0·b``, ``S = a3 + a7`` and ``l = λ(0)`` it reads exactly
@@ -28,7 +28,7 @@ from scipy.optimize import least_squares
 
 from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
-from ..model import DELTA1
+from ..parameters import DELTA1
 from ..numerics.normal_form import first_lyapunov_coefficient
 from ..parameters import Parameters
 from ..units import KMH_PER_MS
@@ -80,7 +80,7 @@ def fit_table2(lam0, speeds_kmh, last_digit, start) -> Table2Fit:
 def family_parameters(b: float = 0.7465, L: float = 1.0) -> dict[float, Parameters]:
     """Members of the family on the branch a1 > a5 (``data/table1_family.json``), keyed by r0·b (m²).
 
-    This is the branch first explored (``shared/paper/TABLE1.md``); the book's
+    This is the branch first explored; the book's
     reconstruction lies on the other one, a1 < a5.
     """
     data = json.loads(resources.files("wheelset.data").joinpath("table1_family.json").read_text())
@@ -98,25 +98,40 @@ HOPF_CONSTRAINTS = (("s42.lyapunov.A1", type_a(TYPE_A_WIDTHS[0]), False),
 """The three Hopf coefficients: registry id, conicity, whether F_T (δ1/m) enters (eq.26)."""
 
 
-def hopf_coefficient(a, m: float, conicity, lateral_force: bool) -> float:
-    """MATCONT's Re c1 at the Hopf point of eq.(3) or (26), from the closed-form A, B, C of §3."""
+CONVENTIONS = ("matcont", "kuznetsov", "kmh")
+"""How the paper's numbers might have been computed: MATCONT's Re c1 with v in m/s inside the model; Kuznetsov's
+l1 = Re c1/ω with v in m/s; MATCONT's Re c1 with v in km/h inside the model (the a_k then absorb the unit)."""
+
+
+def _check_convention(convention: str) -> str:
+    if convention not in CONVENTIONS:
+        raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")
+    return convention
+
+
+def hopf_coefficient(a, m: float, conicity, lateral_force: bool, convention: str = "matcont") -> float:
+    """The Hopf coefficient at the Hopf point of eq.(3) or (26), from the closed-form A, B, C of §3, in the
+    ``convention`` (``CONVENTIONS``)."""
     lam0, lam1, lam2 = (float(conicity.derivative(0.0, order)) for order in (0, 1, 2))
     A = linear.jacobian_at_origin(a, lam0, linear.bifurcation_speed(a, lam0))
     C = linear.cubic_form(a, lam2, DELTA1 / m if lateral_force else 0.0)
-    return first_lyapunov_coefficient(A, linear.quadratic_form(a, lam1), C).lyapunov
+    result = first_lyapunov_coefficient(A, linear.quadratic_form(a, lam1), C)
+    return result.lyapunov_kuznetsov if _check_convention(convention) == "kuznetsov" else result.lyapunov
 
 
-def constraint_residuals(a, m: float) -> np.ndarray:
+def constraint_residuals(a, m: float, convention: str = "matcont") -> np.ndarray:
     """Table 2's eight speeds, then the three Hopf coefficients: (ours − printed) in last printed digits."""
     numbers = registry.load()
+    to_kmh = 1.0 if _check_convention(convention) == "kmh" else KMH_PER_MS
     residuals = []
     for number_id, conicity in TABLE2_ROWS:
         number = numbers[number_id]
-        ours = linear.bifurcation_speed(a, float(conicity(0.0))) * KMH_PER_MS
+        ours = linear.bifurcation_speed(a, float(conicity(0.0))) * to_kmh
         residuals.append((ours - number.value) / (2 * number.tolerance))
     for number_id, conicity, lateral_force in HOPF_CONSTRAINTS:
         number = numbers[number_id]
-        residuals.append((hopf_coefficient(a, m, conicity, lateral_force) - number.value) / (2 * number.tolerance))
+        ours = hopf_coefficient(a, m, conicity, lateral_force, convention)
+        residuals.append((ours - number.value) / (2 * number.tolerance))
     return np.array(residuals)
 
 
@@ -134,6 +149,27 @@ class FamilyMember:
         return Parameters.from_coefficients(self.coefficients, self.m, b, self.r0_b / b, L)
 
 
+def _fit(r0_b: float, a_start, m_start: float, convention: str, q: float | None, max_nfev: int):
+    """Least squares of ``constraint_residuals`` over (a1, a2, a3, a5, a6, a7, m) at fixed r0·b = a7/a4."""
+    def unpack(theta):
+        a1, a2, a3, a5, a6, a7, m = np.exp(theta)
+        return np.array([a1, a2, a3, a7 / r0_b, a5, a6, a7]), m
+
+    def residual(theta):
+        a, m = unpack(theta)
+        try:
+            r = constraint_residuals(a, m, convention)
+        except ValueError:  # no Hopf point for some row: far from any solution
+            r = np.full(len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS), 1e6)
+        return r if q is None else np.append(r, 1e8 * (eq8_combinations(a, r0_b)[3] / q - 1))
+
+    a = np.asarray(a_start, float)
+    theta = np.log([a[0], a[1], a[2], a[4], a[5], a[6], m_start])
+    result = least_squares(residual, theta, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=max_nfev)
+    a, m = unpack(result.x)
+    return a, float(m), result.fun[:len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS)]
+
+
 def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000, q: float | None = None) -> FamilyMember:
     """The member of the family at ``r0·b`` (m²) nearest ``start`` (which fixes the sign branch of p).
 
@@ -145,24 +181,127 @@ def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000, q: float
     (about one unit of the last digit, see ``fit_table2``) and the Hopf values
     to their printed digits: then ``start`` was too far from the family.
     """
-    def unpack(theta):
-        a1, a2, a3, a5, a6, a7, m = np.exp(theta)
-        return np.array([a1, a2, a3, a7 / r0_b, a5, a6, a7]), m
-
-    def residual(theta):
-        a, m = unpack(theta)
-        try:
-            r = constraint_residuals(a, m)
-        except ValueError:  # no Hopf point for some row: far from any solution
-            r = np.full(len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS), 1e6)
-        return r if q is None else np.append(r, 1e8 * (eq8_combinations(a, r0_b)[3] / q - 1))
-
-    a = start.coefficients
-    theta = np.log([a[0], a[1], a[2], a[4], a[5], a[6], start.m])
-    result = least_squares(residual, theta, xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=max_nfev)
-    a, m = unpack(result.x)
-    r = result.fun[:len(TABLE2_ROWS) + len(HOPF_CONSTRAINTS)]
-    if np.abs(r[:len(TABLE2_ROWS)]).max() > 1.5 or np.abs(r[len(TABLE2_ROWS):]).max() > 0.5:
+    a, m, r = _fit(r0_b, start.coefficients, start.m, "matcont", q, max_nfev)
+    if not fits(r):
         raise RuntimeError(f"no family member at r0·b = {r0_b:g} near the start: residuals {np.round(r, 3)} "
                            "(last printed digits; Table 2 rows then Hopf values)")
-    return FamilyMember(float(r0_b), a, float(m), r)
+    return FamilyMember(float(r0_b), a, m, r)
+
+
+def fits(residuals) -> bool:
+    """Whether ``constraint_residuals`` reach Table 2's floor (1.5 units; ``table2_bound``) and the Hopf values
+    to their printed digits."""
+    r = np.asarray(residuals)
+    return bool(np.abs(r[:len(TABLE2_ROWS)]).max() <= 1.5 and np.abs(r[len(TABLE2_ROWS):]).max() <= 0.5)
+
+
+def coefficients_from_combinations(combinations, r0_b: float, a3: float, a7: float) -> np.ndarray:
+    """The (a1..a7) with the given eq.(8) combinations, r0·b = a7/a4, a3 and a7 (the inverse of
+    ``eq8_combinations`` on the remaining freedom)."""
+    x1, x2, p, q = combinations
+    S, root = a3 + a7, np.sqrt(r0_b)
+    a5 = x1 / r0_b - a7 * p / root
+    a1 = a5 + p * S / root
+    a2 = x2 / r0_b + a3 * q / root
+    a6 = q * S / root - a2
+    return np.array([a1, a2, a3, a7 / r0_b, a5, a6, a7])
+
+
+PLAUSIBLE = {"m": (500.0, 3000.0), "J": (100.0, 3000.0), "k1x": (1e5, 1e8), "k1y": (1e5, 1e8), "b": (0.6, 0.8),
+             "W": (4e4, 3e5), "r0": (0.3, 0.6), "f11": (1e5, 1e8), "f22": (1e5, 1e8)}
+"""Ranges of real wheelsets for each Table 1 quantity (SI: axle loads of about 4–30 t; L = 1 m, since only
+k1x·L² enters).  Any plausible set has r0·b within ``PLAUSIBLE_R0_B``."""
+
+PLAUSIBLE_R0_B = (PLAUSIBLE["r0"][0] * PLAUSIBLE["b"][0], PLAUSIBLE["r0"][1] * PLAUSIBLE["b"][1])
+
+
+def plausible_parameters(a, m: float, r0_b: float) -> Parameters | None:
+    """A physical Table 1 with these (a1..a7, m) whose every quantity lies in ``PLAUSIBLE``, for some half gauge
+    b in its range (scanned), or None."""
+    if np.any(np.asarray(a) <= 0) or m <= 0:
+        return None
+    for b in np.linspace(*PLAUSIBLE["b"], 41):
+        P = Parameters.from_coefficients(a, m, b, r0_b / b, 1.0)
+        if all(lo <= getattr(P, name) <= hi for name, (lo, hi) in PLAUSIBLE.items()):
+            return P
+    return None
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    convention: str
+    branch: str
+    """The sign branch of p: "a1 < a5" or "a1 > a5"."""
+    starts: int
+    solutions: list
+    """[(r0·b, a1..a7, m)] of the starts that reproduced all three Hopf values to their printed digits (Table 2
+    holds by construction)."""
+    plausible: Parameters | None
+    """A plausible Table 1 among the solutions, if any."""
+    best_residual: float
+    """The smallest largest residual of the two §4.2 Hopf values over the starts (last printed digits)."""
+
+
+B4_READING = (HOPF_CONSTRAINTS[0], ("s42.lyapunov.B", type_b(TYPE_B_AMPLITUDES[-1]), False), HOPF_CONSTRAINTS[2])
+"""The Hopf constraints with −3979.408 read as §4.2 prints it, for λ_B4 (the Errata page tests this reading)."""
+
+
+def convention_search(convention: str, starts: int = 16, seed: int = 1, max_nfev: int = 60,
+                      constraints=HOPF_CONSTRAINTS) -> list[SearchResult]:
+    """Is there a plausible Table 1 if the paper's numbers were computed in ``convention``?
+
+    Table 2 is held at its best fit (``fit_table2``, per sign branch of p), so (a1..a7) follow from a3, a7 and
+    r0·b (``coefficients_from_combinations``).  From ``starts`` random points with r0·b in ``PLAUSIBLE_R0_B``
+    and a3, a7 in [1, 1e5], least squares solves the two §4.2 Hopf values; the §5 value, affine in δ1/m,
+    then gives m.  A negative answer is evidence from many starts, not a proof; MATCONT's convention is the
+    control (the search must find the book's reconstruction).  ``constraints`` (e.g. ``B4_READING``) says which
+    conicity each Hopf value belongs to.
+    """
+    _check_convention(convention)
+    numbers = registry.load()
+    lam0 = [float(c(0.0)) for _, c in TABLE2_ROWS]
+    speeds = np.array([numbers[i].value for i, _ in TABLE2_ROWS])
+    digits = np.array([2 * numbers[i].tolerance for i, _ in TABLE2_ROWS])
+    if convention == "kmh":
+        # The model's own speed numbers are then the printed km/h values.
+        speeds, digits = speeds * KMH_PER_MS, digits * KMH_PER_MS
+    reference = eq8_combinations(Parameters.reconstruction().coefficients, 0.3434)
+    (a_id, a_conicity, _), (b_id, b_conicity, _), (s5_id, s5_conicity, _) = constraints
+    targets = [numbers[i] for i in (a_id, b_id, s5_id)]
+    rng = np.random.default_rng(seed)
+    lower = np.array([0.0, 0.0, PLAUSIBLE_R0_B[0]])
+    upper = np.array([np.log(1e5), np.log(1e5), PLAUSIBLE_R0_B[1]])
+    out = []
+    for name, sign in (("a1 < a5", 1.0), ("a1 > a5", -1.0)):
+        start = reference * np.array([1.0, 1.0, sign, 1.0])
+        if convention == "kmh":
+            start = start * np.array([KMH_PER_MS ** 2, KMH_PER_MS ** 2, 1.0, 1.0])
+        combinations = fit_table2(lam0, speeds, digits, start).combinations
+
+        def coefficients(theta):
+            return coefficients_from_combinations(combinations, theta[2], *np.exp(theta[:2]))
+
+        def residual(theta):
+            a = coefficients(theta)
+            try:
+                return np.array([(hopf_coefficient(a, 1.0, c, False, convention) - n.value) / (2 * n.tolerance)
+                                 for n, c in ((targets[0], a_conicity), (targets[1], b_conicity))])
+            except (ValueError, np.linalg.LinAlgError):
+                return np.full(2, 1e9)
+
+        solutions, plausible, best = [], None, np.inf
+        for _ in range(starts):
+            fit = least_squares(residual, rng.uniform(lower, upper), bounds=(lower, upper), xtol=1e-15, ftol=1e-15,
+                                gtol=1e-15, max_nfev=max_nfev)
+            best = min(best, float(np.abs(fit.fun).max()))
+            if np.abs(fit.fun).max() > 0.5:
+                continue
+            a = coefficients(fit.x)
+            # Re c1 of eq.(26) is affine in δ1/m: two evaluations give the m that meets §5's value.
+            without = hopf_coefficient(a, np.inf, s5_conicity, True, convention)
+            slope = hopf_coefficient(a, DELTA1, s5_conicity, True, convention) - without  # at δ1/m = 1
+            m = DELTA1 * slope / (targets[2].value - without)
+            solutions.append((float(fit.x[2]), a, float(m)))
+            plausible = plausible or plausible_parameters(a, m, float(fit.x[2]))
+        out.append(SearchResult(convention, name, starts, solutions, plausible, best))
+    return out

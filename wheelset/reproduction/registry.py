@@ -21,23 +21,41 @@ from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 
-ROLES = ("check", "calibration", "reference", "unavailable")
+ROLES = ("check", "calibration", "construction", "reference", "unavailable")
+"""check: an independent reproduction; calibration: an input of the Table 1 reconstruction or its calibration,
+so it agrees by construction; construction: true by how it is computed (e.g. a detector puts a multiplier
+at −1), so it cannot fail; reference: a MATCONT timing; unavailable: needs unpublished data."""
+COMPARISONS = ("equal", "at_most")
+"""equal: |ours − paper| within half a unit of the last printed digit; at_most: the paper states an upper bound."""
 STATUSES = ("reproduced", "differs", "pending", "unavailable", "benchmark")
 
 EXPLANATIONS = {
     "raw-data": ("The measured conicity data behind the fits are not published.", "errata", "errata-raw-data"),
     "b4-label": ("§4.2 pairs λ_B4 with the speed Table 2 gives to λ_B1; we compute λ_B1.", "errata", "errata-b4-label"),
-    "lambda0-digits": ("The printed λ(0) differ from the printed formulas in the 10th decimal.", "errata", "errata-lambda0-digits"),
-    "s51-branch": ("Table 1 is reconstructed (r0 = 0.46 m, not fitted to §5): LPC1, LPC2 and PD1 agree to 3e-6, 6e-5 "
-                   "and 2e-6 in speed, the fold coefficients to 2e-4 and 3e-3, not to every printed digit.", "errata",
-                   "errata-s51-branch"),
-    "s51-pd2": ("On our branch PD2 comes at 144.21 km/h, just before a third fold of cycles (144.49 km/h) that the "
-                "paper does not report; we cannot tell which of the two differs.", "errata", "errata-s51-branch"),
-    "pd-normalisation": ("MATCONT's printed PD coefficient carries a factor set by its mesh (nf_PD.m scales the discrete "
-                         "adjoint by its 1-norm); only the sign is comparable, and it agrees.", "05_cycles",
+    "lambda0-digits": ("The printed λ(0) differ from the printed formulas in the 10th decimal.", "errata",
+                       "errata-lambda0-digits"),
+    "table2-digits": ("No parameter set fits all of Table 2 to its last digit (a minimax certificate).",
+                      "recovering_table1", "table1-last-digits"),
+    "matcont-mesh": ("MATCONT's collocation on a coarse mesh moves an LPC coefficient by this much (0.4 % at LPC2 "
+                     "with 20 mesh intervals); on a fine mesh its formula gives ours to 1e-6.", "05_cycles",
+                     "cycles-coefficients"),
+    "pd-normalisation": ("MATCONT prints 2(ŵ·v)²·c, with ŵ its discrete adjoint scaled by its 1-norm in the model's "
+                         "coordinates; its formula on our flips gives −0.68 and −1.27 against −1.53 and −2.79: "
+                         "same sign, about the same ratio, a factor 2.2 apart that we cannot explain.", "05_cycles",
                          "cycles-coefficients"),
-    "table2-digits": ("No parameter set fits all of Table 2 to its last digit; ours is a reconstruction.",
-                      "errata", "errata-table2-digits"),
+    "s51-pd2": ("The pair PD1/PD2 lives in a sliver of the reconstruction (a tenth of the soft directions' range "
+                "makes it vanish); ours comes at 144.16 km/h, before a third fold the paper does not report.",
+                "05_cycles", "cycles-pd2"),
+    "s5-prediction": ("A prediction of the calibrated Table 1, within how far the directions the paper's numbers "
+                      "leave soft move it (the calibration's sensitivity table).", "recovering_table1",
+                      "calibration-table"),
+    "cpc2": ("CPC2 lies 2.1 km/h from the paper's, twice what the soft directions move it by, and a coarse mesh "
+             "does not move it: not explained.", "05b_codim2", "codim2-cpc2"),
+    "cpc-stale": ("MATCONT's published nf_CPC pairs B with a stale vector: its value then depends on where the "
+                  "cycle starts and on the mesh; the formula as meant gives ours to 8 digits.", "05b_codim2",
+                  "codim2-cpc-coefficient"),
+    "fig7a-fourth": ("A fourth cycle (unstable, 7.3 mm) lies beyond a third fold LPC3 that the paper does not "
+                     "report.", "05b_codim2", "codim2-fig7"),
 }
 """Explanation key -> (one-line reason, book page, label of the section that proves it)."""
 
@@ -60,6 +78,7 @@ class PaperNumber:
     explanation: str | None = None
     bound: float | None = None
     pending_on: str | None = None
+    comparison: str = "equal"
 
     @property
     def value(self) -> float:
@@ -82,6 +101,8 @@ class PaperNumber:
             raise ValueError(f"{self.id}: a 'differs' entry needs a known explanation and a bound")
         if self.explanation is not None and self.explanation not in EXPLANATIONS:
             raise ValueError(f"{self.id}: unknown explanation {self.explanation!r}")
+        if self.comparison not in COMPARISONS:
+            raise ValueError(f"{self.id}: unknown comparison {self.comparison!r}")
         if self.status == "pending" and not self.pending_on:
             raise ValueError(f"{self.id}: a pending entry must say what it is pending on")
         float(self.printed)
@@ -116,12 +137,23 @@ class CheckResult:
 
     @property
     def within_tolerance(self) -> bool:
+        if self.number.comparison == "at_most":
+            return self.difference <= self.number.tolerance
         return abs(self.difference) <= self.number.tolerance
 
     @property
     def in_last_digits(self) -> float:
         """The difference in units of the last printed digit."""
         return self.difference / (2 * self.number.tolerance)
+
+
+def format_last_digits(units: float) -> str:
+    """A difference in units of the last printed digit, capped where the count stops meaning anything."""
+    if not math.isfinite(units):
+        return "—"
+    if abs(units) >= 1e6:
+        return ("+" if units > 0 else "−") + "≫10⁶"
+    return f"{units:+.2f}" if abs(units) < 100 else f"{units:+.3g}"
 
 
 def check(number_id: str, ours: float) -> CheckResult:

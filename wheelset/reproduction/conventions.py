@@ -1,0 +1,130 @@
+"""How the paper's normal-form coefficients of cycles depend on MATCONT's conventions and mesh (chapters 5, 5.2).
+
+Each function evaluates MATCONT's own formulas (``numerics.matcont``, on the
+collocation of ``numerics.collocation``) on our cycles, for several meshes,
+beside our invariant coefficients and the paper's values, and returns a
+``tables.Table`` together with the numbers for the notebook's asserts.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..numerics import cycles, examples, matcont
+from ..numerics.collocation import Mesh
+from ..numerics.flow import Flow
+from ..numerics.shooting import Shooting
+from . import registry
+from .numbers import codim2_point, paper_curve, paper_model, special_point
+from .tables import Table
+
+MESHES = (10, 20, 40, 80)
+"""Numbers of mesh intervals (NTST) compared, each with NCOL = 4 (MATCONT's default)."""
+
+
+@dataclass
+class Comparison:
+    table: Table
+    values: dict
+
+
+def fold_by_mesh(parameters="paper") -> Comparison:
+    """b of LPC1 and LPC2: ours, MATCONT's ``nf_LPC`` on each mesh, the paper's."""
+    model = paper_model("B27", None, parameters)
+    numbers = registry.load()
+    values = {}
+    rows = []
+    for k in (1, 2):
+        point = special_point("LPC", k, parameters)
+        by_mesh = {ntst: matcont.fold(model.flow, point.orbit, Mesh(ntst, 4)) for ntst in MESHES}
+        paper = numbers[f"s51.lpc{k}.coefficient"].value
+        values[k] = dict(ours=point.coefficient, paper=paper, matcont=by_mesh)
+        rows.append((f"LPC{'₁₂'[k - 1]}", f"{point.coefficient:.7g}", *(f"{by_mesh[n]:.7g}" for n in MESHES),
+                     f"{paper:.9g}"))
+    headers = ("point", "ours (shooting)", *(f"MATCONT, NTST = {n}" for n in MESHES), "paper")
+    return Comparison(Table(headers, rows, numeric=tuple(range(1, len(headers)))), values)
+
+
+def flip_of_exact_system(c: float = 0.7) -> Comparison:
+    """The flip of ``examples.exact_flip``: exact c, ours, and MATCONT's printed and intended ``nf_PD``."""
+    flow = Flow(examples.exact_flip(c))
+    shooting = Shooting(flow, segments=2)
+    first, second = (shooting.correct([1.01, 0, 0], 2 * np.pi, [p]) for p in (-0.05, -0.04))
+    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
+                                parameter_scale=0.1, segments=2, stop_after=1)
+    pd = branch.special[0]
+    orbit = Shooting(flow).orbit(pd.orbit.points[:1], pd.orbit.period, pd.orbit.parameters)
+    results = {ntst: matcont.period_doubling(flow, orbit, Mesh(ntst, 4)) for ntst in MESHES}
+    rows = [("exact", f"{c:.8g}", f"{c / (2 * np.pi):.8g}", "", ""),
+            ("ours (shooting)", f"{pd.coefficient:.8g}", f"{pd.coefficient_invariant:.8g}", "", "")]
+    rows += [(f"MATCONT, NTST = {n}", "", f"{r.intended:.8g}", f"{r.printed:.8g}", f"{r.adjoint_pairing:.4f}")
+             for n, r in results.items()]
+    table = Table(("", "c, ∫₀¹|v|²dτ = 1", "c, ∫₀ᵀ|v|²dt = 1 (intended)", "c printed by nf_PD", "ŵ·v"), rows,
+                  numeric=(1, 2, 3, 4))
+    return Comparison(table, dict(exact=c, ours=pd.coefficient, invariant=pd.coefficient_invariant, matcont=results))
+
+
+def flip_by_mesh(parameters="paper") -> Comparison:
+    """PD1 and PD2 of the wheelset: ours, MATCONT's printed and intended ``nf_PD`` on each mesh, the paper's."""
+    model = paper_model("B27", None, parameters)
+    numbers = registry.load()
+    values, rows = {}, []
+    for k in (1, 2):
+        point = special_point("PD", k, parameters)
+        results = {ntst: matcont.period_doubling(model.flow, point.orbit, Mesh(ntst, 4)) for ntst in MESHES}
+        paper = numbers[f"s51.pd{k}.coefficient"].value
+        values[k] = dict(ours=point.coefficient, invariant=point.coefficient_invariant, paper=paper,
+                         matcont=results)
+        rows.append((f"PD{'₁₂'[k - 1]}", f"{point.coefficient:.6g}", f"{point.coefficient_invariant:.6g}",
+                     *(f"{results[n].printed:.4g}" for n in MESHES), f"{paper:.9g}"))
+    headers = ("point", "ours, ∫₀¹|v|² = 1", "ours, ∫₀ᵀ|v|² = 1", *(f"nf_PD printed, NTST = {n}" for n in MESHES),
+               "paper")
+    return Comparison(Table(headers, rows, numeric=tuple(range(1, len(headers)))), values)
+
+
+def cusp_coefficients(parameters="paper", phases: int = 12, ntst: int = 40, meant_meshes=(40, 160)) -> Comparison:
+    """CPC1 and CPC2: ours, MATCONT's ``nf_CPC`` as meant (on each of ``meant_meshes``), and as published (stale
+    vector, NTST = ``ntst``) over ``phases`` starting phases of the cycle."""
+    model = paper_model("B27", None, parameters)
+    shooting = Shooting(model.flow)
+    numbers = registry.load()
+    values, rows = {}, []
+    for k in (1, 2):
+        point = codim2_point("CPC", k, parameters)
+        meant = {n: matcont.cusp(model.flow, point.orbit, Mesh(n, 4), stale=False) for n in meant_meshes}
+        stale = []
+        for s in np.arange(phases) / phases:
+            x = model.flow.run(point.orbit.state, s * point.period, point.orbit.parameters, rtol=1e-12, atol=1e-15).x
+            orbit = shooting.orbit(x[None, :], point.period, point.orbit.parameters)
+            stale.append(matcont.cusp(model.flow, orbit, Mesh(ntst, 4), stale=True))
+        paper = numbers[f"s52.cpc{k}.coefficient"].value
+        values[k] = dict(ours=point.coefficient, meant=meant, stale=np.array(stale), paper=paper)
+        rows.append((f"CPC{'₁₂'[k - 1]}", f"{point.coefficient:.10g}", *(f"{meant[n]:.10g}" for n in meant_meshes),
+                     f"{min(stale):.4g} … {max(stale):.4g}", f"{paper:.9g}"))
+    headers = ("point", "ours (invariant c)", *(f"nf_CPC as meant, NTST = {n}" for n in meant_meshes),
+               f"nf_CPC as published, NTST = {ntst}, {phases} phases of the cycle", "paper")
+    return Comparison(Table(headers, rows, numeric=tuple(range(1, len(headers)))), values)
+
+
+def cusp_location_by_mesh(k: int = 2, parameters="paper", meshes=(10, 20)) -> Comparison:
+    """Where b = 0 along our fold curve near CPC_k when b is MATCONT's ``nf_LPC`` on a coarse mesh."""
+    model = paper_model("B27", None, parameters)
+    curve = paper_curve("LPC", parameters)
+    cusp = codim2_point("CPC", k, parameters)
+    index = int(np.argmin([abs(p.speed_kmh - cusp.speed_kmh) + abs(p.f11_mn - cusp.f11_mn) for p in curve.points]))
+    window = curve.points[max(index - 6, 0):index + 7]
+    values, rows = {}, []
+    for ntst in meshes:
+        b = [matcont.fold(model.flow, p.orbit, Mesh(ntst, 4)) for p in window]
+        crossing = next(j for j in range(len(b) - 1) if np.sign(b[j]) != np.sign(b[j + 1]))
+        t = b[crossing] / (b[crossing] - b[crossing + 1])
+        a, c = window[crossing], window[crossing + 1]
+        speed, f11 = a.speed_kmh + t * (c.speed_kmh - a.speed_kmh), a.f11_mn + t * (c.f11_mn - a.f11_mn)
+        values[ntst] = (speed, f11)
+        rows.append((f"nf_LPC, NTST = {ntst}", f"{speed:.4f}", f"{f11:.5f}"))
+    rows.insert(0, ("ours", f"{cusp.speed_kmh:.4f}", f"{cusp.f11_mn:.5f}"))
+    numbers = registry.load()
+    rows.append(("paper", numbers[f"s52.cpc{k}.speed"].printed, numbers[f"s52.cpc{k}.f11"].printed))
+    return Comparison(Table((f"CPC{'₁₂'[k - 1]} located with b from", "v (km/h)", "f₁₁ (MN)"), rows,
+                            numeric=(1, 2)), values)
