@@ -32,3 +32,21 @@ def test_the_stored_calibration_solves_its_equations():
     assert again.delta2 == pytest.approx(P.delta2, rel=1e-12)
     assert np.abs(calibration.residuals(P)).max() < 1e-6
     assert Parameters.paper() == P
+
+
+def test_sensitivities_are_the_same_in_worker_processes():
+    from wheelset.reproduction import calibration
+
+    base = Parameters.paper()
+    ids = ["r0_b", "delta2"]
+
+    def evaluate(i, P):
+        return P.r0 * P.b if i == "r0_b" else P.delta2
+
+    serial = calibration.sensitivities(base, ids, evaluate)
+    forked = calibration.sensitivities(base, ids, evaluate, workers=2)
+    assert [(s.number_id, s.direction) for s in serial] == [(s.number_id, s.direction) for s in forked]
+    assert all(np.isclose(a.shift, b.shift, rtol=1e-12, atol=0) for a, b in zip(serial, forked))
+    # Moving r0·b by one uncertainty moves r0·b by exactly that much (the linear response of the identity).
+    (shift,) = [s.shift for s in serial if s.number_id == "r0_b" and s.direction == "r0_b"]
+    assert shift == pytest.approx(calibration.UNCERTAINTY["r0_b"], rel=1e-6)

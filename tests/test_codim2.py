@@ -178,3 +178,21 @@ def test_second_lyapunov_coefficient_of_a_bautin_point():
         A = field.jacobian(z0, p)
         assert first_lyapunov_coefficient(A, forms[0], forms[1]).lyapunov == pytest.approx(0.0, abs=1e-12)
         assert second_lyapunov_coefficient(A, *forms) == pytest.approx(4 * float(d), rel=1e-10)
+
+
+def test_crossings_of_a_curve_interpolate_between_long_steps():
+    """A circle sampled every 15°: where it crosses a line, to the accuracy of cubics through four points."""
+    from types import SimpleNamespace
+
+    from wheelset.codim2 import crossings
+
+    angles = np.deg2rad(np.arange(0, 181, 15))
+    curve = SimpleNamespace(points=[SimpleNamespace(speed_kmh=150 + 50 * np.cos(t), f11_mn=1 + 0.5 * np.sin(t))
+                                    for t in angles])
+    found = sorted(v for v, _ in crossings(curve, f11_mn=1.3))
+    exact = 150 + 50 * np.sqrt(1 - 0.6 ** 2) * np.array([-1, 1])
+    assert np.allclose(found, exact, atol=0.05)
+    ((v, f),) = crossings(curve, speed_kmh=150.0)
+    assert v == 150.0 and f == pytest.approx(1.5, abs=1e-3)
+    with pytest.raises(ValueError, match="exactly one"):
+        crossings(curve, f11_mn=1.3, speed_kmh=150.0)

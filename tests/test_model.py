@@ -200,3 +200,13 @@ def test_messages_quote_km_per_hour(model_b):
 
     branch = continue_cycles(model_b, model_b.hopf(), speed_kmh=(80.0, 95.0), progress=False)
     assert branch.message.startswith("left the domain at v = 95.") and branch.message.endswith("km/h")
+
+
+def test_simulation_stops_at_a_displacement_bound(model_b):
+    """A disturbance growing onto a 1.5 mm cycle stops where it first reaches 1 mm; a bad bound is an error."""
+    hopf = model_b.hopf()
+    run = model_b.simulate([5e-4, 0, 0, 0], 1.5 * hopf.speed, 60.0, max_displacement=1e-3)
+    assert run.status == 1 and 0 < run.t_events[0][0] < 60.0
+    assert abs(abs(run.y_events[0][0][0]) - 1e-3) < 1e-9 and np.abs(run.y[0]).max() <= 1e-3
+    with pytest.raises(ValueError, match="max_displacement"):
+        model_b.simulate([2e-3, 0, 0, 0], hopf.speed, 1.0, max_displacement=0.0)

@@ -118,10 +118,8 @@ def crossings(curve, *, f11_mn: float | None = None, speed_kmh: float | None = N
         raise ValueError("give exactly one of f11_mn and speed_kmh")
     xy = np.array([[p.speed_kmh, p.f11_mn] for p in curve.points])
     along, value = (1, f11_mn) if f11_mn is not None else (0, speed_kmh)
-    out = []
-    for i in np.flatnonzero((xy[:-1, along] - value) * (xy[1:, along] - value) <= 0):
-        if xy[i, along] == xy[i + 1, along]:
-            continue
+    out = [(float(x), float(y)) for x, y in xy[xy[:, along] == value]]  # points exactly on the line
+    for i in np.flatnonzero((xy[:-1, along] - value) * (xy[1:, along] - value) < 0):
         window = np.arange(max(i - 1, 0), min(i + 3, len(xy)))
         fits = [np.polynomial.Polynomial.fit(window, xy[window, k], len(window) - 1) for k in (0, 1)]
         s = brentq(lambda t: fits[along](t) - value, i, i + 1)

@@ -1,4 +1,5 @@
-"""Sphinx extension: serve MathJax from the build itself, so the book works offline; load each script once.
+"""Sphinx extension: pages that load cleanly offline. MathJax is served from the build itself, each script is
+loaded once, and the theme starts in a valid colour mode.
 
 MathJax comes from the npm registry (``book/vendor/package.json``, installed
 with ``npm ci --prefix book/vendor``) and is copied to ``<html>/vendor/mathjax``,
@@ -31,7 +32,8 @@ def unique_scripts(app, pagename, templatename, context, doctree):
     read, and a second copy is a console error on every page."""
     seen, unique = set(), []
     for script in context.get("script_files", []):
-        key = (str(script), tuple(sorted(getattr(script, "attributes", {}).items())))
+        # The two copies of an inline script differ in how they spell "no file" (None or ""), so the key does not.
+        key = (getattr(script, "filename", script) or "", tuple(sorted(getattr(script, "attributes", {}).items())))
         if key not in seen:
             seen.add(key)
             unique.append(script)
@@ -39,7 +41,13 @@ def unique_scripts(app, pagename, templatename, context, doctree):
         context["script_files"] = unique
 
 
+LIGHT_MODE_BY_DEFAULT = 'if (!document.documentElement.dataset.mode) { document.documentElement.dataset.mode = "light"; }'
+"""The theme reads its colour mode from the browser's storage, empty on a first visit, and logs an error for the
+empty value (sphinx-book-theme has no option for a default): this runs before the theme's own script."""
+
+
 def setup(app):
+    app.add_js_file(None, body=LIGHT_MODE_BY_DEFAULT)
     app.connect("builder-inited", check_mathjax)
     app.connect("html-page-context", unique_scripts)
     app.connect("build-finished", copy_mathjax)

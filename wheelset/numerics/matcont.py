@@ -65,6 +65,13 @@ def _null_pair(matrix: np.ndarray, iterations: int = 8, tolerance: float = 1e-13
     return Vh[-1], U[:, -1]
 
 
+def _collocated(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh):
+    """What every MATCONT routine starts from: the field, the cycle on the mesh, its dimension, period and the
+    linearised collocation equations."""
+    cycle = CollocatedCycle.from_orbit(flow, orbit, mesh)
+    return flow.field, cycle, cycle.nodal.shape[1], cycle.period, cycle.linearised(flow.field)
+
+
 @dataclass(frozen=True)
 class PeriodDoublingAsMatcont:
     printed: float
@@ -77,11 +84,7 @@ class PeriodDoublingAsMatcont:
 
 def period_doubling(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh) -> PeriodDoublingAsMatcont:
     """``nf_PD`` of MATCONT at a flip ``orbit`` (from shooting), evaluated on ``mesh``."""
-    field = flow.field
-    cycle = CollocatedCycle.from_orbit(flow, orbit, mesh)
-    n = cycle.nodal.shape[1]
-    T = cycle.period
-    L = cycle.linearised(field)
+    field, cycle, n, T, L = _collocated(flow, orbit, mesh)
     collocation_rows = L.shape[0]
     anti = np.vstack([L, cycle.boundary(-1)])
     right, left = _null_pair(anti)
@@ -123,11 +126,7 @@ def period_doubling(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh) -> PeriodDoubl
 
 def fold(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh) -> float:
     """``nf_LPC`` of MATCONT at a fold ``orbit``: b = ŵ·[B(v,v) + 2Av] / (2 ŵ·v)."""
-    field = flow.field
-    cycle = CollocatedCycle.from_orbit(flow, orbit, mesh)
-    n = cycle.nodal.shape[1]
-    T = cycle.period
-    L = cycle.linearised(field)
+    field, cycle, n, T, L = _collocated(flow, orbit, mesh)
     collocation_rows = L.shape[0]
     f_nodes = np.array([field.rhs(x, cycle.parameters) for x in cycle.nodal])
     f = cycle.rhs_at_collocation(field)
@@ -177,11 +176,7 @@ def cusp(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh, stale: bool = True) -> fl
     interval, applied to v there, instead of B(h2, ·); ``stale=True`` reproduces that, ``False`` the
     formula as meant (which equals the invariant c of ``periodic_normal_form.cusp_coefficient``).
     """
-    field = flow.field
-    cycle = CollocatedCycle.from_orbit(flow, orbit, mesh)
-    n = cycle.nodal.shape[1]
-    T = cycle.period
-    L = cycle.linearised(field)
+    field, cycle, n, T, L = _collocated(flow, orbit, mesh)
     rows = L.shape[0]
     f = cycle.rhs_at_collocation(field)
     periodic = np.vstack([L, cycle.boundary(1)])

@@ -158,21 +158,45 @@ PROBE = 0.1
 small because the pair PD1/PD2 exists only in a sliver of the family (at full uncertainty it vanishes)."""
 
 
-def sensitivities(base: Parameters, ids, evaluate) -> list[Sensitivity]:
-    """The shift of every number in ``ids`` (``evaluate(id, parameters)``) per uncertainty of each soft direction."""
+def sensitivities(base: Parameters, ids, evaluate, workers: int = 1) -> list[Sensitivity]:
+    """The shift of every number in ``ids`` (``evaluate(id, parameters)``) per uncertainty of each soft direction.
+
+    The six perturbed parameter sets are independent: with ``workers`` > 1 they are computed in that many
+    forked processes (each inherits what this one has computed)."""
     values = {i: evaluate(i, base) for i in ids}
-    out = []
-    for direction in DIRECTIONS:
-        moved = {}
-        for sign in (-1.0, 1.0):
-            P = perturbed(base, direction, sign * PROBE)
-            for i in ids:
-                try:
-                    moved[i, sign] = evaluate(i, P)
-                except LookupError:
-                    moved[i, sign] = np.nan
-        out += [Sensitivity(i, direction, values[i], (moved[i, 1.0] - moved[i, -1.0]) / (2 * PROBE)) for i in ids]
-    return out
+    jobs = [(direction, sign) for direction in DIRECTIONS for sign in (-1.0, 1.0)]
+
+    def job(task):
+        direction, sign = task
+        P = perturbed(base, direction, sign * PROBE)
+        out = {}
+        for i in ids:
+            try:
+                out[i] = evaluate(i, P)
+            except LookupError:  # the number ceases to exist there
+                out[i] = np.nan
+        return out
+
+    if workers > 1:
+        import multiprocessing
+
+        global _JOB
+        _JOB = job
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            results = pool.map(_run_job, jobs)
+    else:
+        results = [job(task) for task in jobs]
+    moved = {(i, task): result[i] for task, result in zip(jobs, results) for i in ids}
+    return [Sensitivity(i, direction, values[i], (moved[i, (direction, 1.0)] - moved[i, (direction, -1.0)]) / (2 * PROBE))
+            for direction in DIRECTIONS for i in ids]
+
+
+_JOB = None
+
+
+def _run_job(task):
+    # A forked worker finds the closure of ``sensitivities`` here (closures do not pickle).
+    return _JOB(task)
 
 
 def spread(shifts) -> float:

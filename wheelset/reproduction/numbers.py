@@ -317,6 +317,13 @@ def fold_curve_parts(parameters="paper") -> list:
     return parts
 
 
+def paper_codim2_points() -> list:
+    """The paper's §5.2 points as printed: [("CPC₁", v km/h, f11 MN), ("CPC₂", ...), ("LPPD₁", ...), ("LPPD₂", ...)]."""
+    numbers = registry.load()
+    return [(f"{kind}{'₀₁₂'[k]}", numbers[f"s52.{kind.lower()}{k}.speed"].value, numbers[f"s52.{kind.lower()}{k}.f11"].value)
+            for kind in ("CPC", "LPPD") for k in (1, 2)]
+
+
 def codim2_points(parameters="paper") -> list:
     """§5.2's named points on our curves: [("CPC₁", point), ("CPC₂", ...), ("LPPD₁", ...), ("LPPD₂", ...)]."""
     return [(f"{kind}{'₀₁₂'[k]}", codim2_point(kind, k, parameters)) for kind in ("CPC", "LPPD") for k in (1, 2)]

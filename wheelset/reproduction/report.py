@@ -24,7 +24,7 @@ def parameters_table(*sets, names=None) -> Table:
 
 
 STATUS_SYMBOL = {"reproduced": ("✔", "#1a7f37"), "differs": ("≠", "#bc4c00"), "pending": ("…", "#6e7781"),
-                 "unavailable": ("—", "#6e7781"), "benchmark": ("⏱", "#6e7781")}
+                 "unavailable": ("—", "#6e7781"), "benchmark": ("◷", "#6e7781")}
 
 GROUPS = (("reproduced", "check"), ("differs", "check"), ("reproduced", "calibration"),
           ("reproduced", "construction"), ("differs", "calibration"), ("benchmark", "reference"),
