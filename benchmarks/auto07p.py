@@ -2,8 +2,9 @@
 
 Used by ``benchmarks/run.py`` (side-by-side timings) and ``tests/test_auto07p.py``
 (an independent cross-check of the §5.1 special points).  Never our engine:
-AUTO-07p cannot switch onto cycles at a Hopf point, so its periodic orbit
-starts from one of ours, sampled over a period.
+bifpy 0.3.0 cannot yet switch AUTO-07p onto cycles at a Hopf point (AUTO
+itself can, with IPS = 2 from an HB label), so its periodic orbit starts
+from one of ours, sampled over a period.
 
 AUTO's unknowns are scaled: ``U = 1000·x`` (mm, mm/s, mrad, mrad/s), PAR(1)
 the speed in m/s, PAR(2) = f11 in MN and PAR(11) the period.  With the

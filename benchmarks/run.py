@@ -47,12 +47,30 @@ def machine() -> str:
 
 
 def branch_task() -> dict:
-    """The §5.1 branch (Hopf point included), timed from the import of the library."""
-    start = time.perf_counter()
-    from wheelset.reproduction import paper_branch
+    """The §5.1 branch (Hopf point included), timed from the import of the library, phase by phase."""
+    import numpy as np
 
+    stamps = [("start", time.perf_counter())]
+    from wheelset.reproduction import paper_branch, paper_model
+
+    stamps.append(("import", time.perf_counter()))
+    model = paper_model("B27")
+    model.field
+    stamps.append(("model: equations of motion (sympy)", time.perf_counter()))
+    compiled = model.field.compiled
+    stamps.append(("derivatives and generated code (sympy), or the cache entry read", time.perf_counter()))
+    # Numba compiles (or loads from its cache) each function at its first call: make every first call here.
+    x, p = np.full(4, 1e-4), model.parameter_vector(30.0)
+    compiled.rhs(x, p), compiled.jacobian(x, p), compiled.parameter_jacobian(x, p)
+    compiled.jacobian_parameter_derivative(x, p), compiled.second_form(x, p, x, x)
+    [compiled.derivative(x, p, order) for order in (2, 3)]
+    model.flow.run(x, 0.05, p, monodromy=True)
+    stamps.append(("numba: compiled, or loaded from its cache", time.perf_counter()))
     branch = paper_branch()
-    return {"seconds": time.perf_counter() - start, "special": [(s.kind, s.speed_kmh) for s in branch.special]}
+    stamps.append(("Hopf point and branch", time.perf_counter()))
+    phases = {name: stamps[k + 1][1] - stamps[k][1] for k, (name, _) in enumerate(stamps[1:])}
+    return {"seconds": stamps[-1][1] - stamps[0][1], "phases": phases,
+            "special": [(s.kind, s.speed_kmh) for s in branch.special]}
 
 
 def curves_task() -> dict:
@@ -126,6 +144,34 @@ def profile(function, top: int = 8) -> list:
     return [(name, seconds, seconds / total) for name, seconds in rows]
 
 
+STEPS = (("start: the first two cycles from the Hopf normal form", "cycles.py", "first_cycles", ()),
+         ("continuation steps: predictor and shooting Newton", "palc.py", "correct", ("trial",)),
+         ("event test functions at each point", "events.py", "value", ("trial",)),
+         ("locating the special points", "palc.py", "locate", ()),
+         ("normal-form coefficients at them", "events.py", "describe", ()))
+"""The steps of a continuation, as (step, file, function, callers not counted: those inside a location)."""
+
+
+def steps(function) -> list:
+    """Where a warm computation spends its time, by step: [(step, seconds, share)], the rest last."""
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    profiler.runcall(function)
+    stats = pstats.Stats(profiler).stats
+    total = sum(entry[2] for entry in stats.values())
+    rows = []
+    for step, file, name, excluded in STEPS:
+        seconds = 0.0
+        for (path, _, function_name), (_, _, _, cumulative, callers) in stats.items():
+            if Path(path).name == file and function_name == name:
+                seconds += cumulative - sum(c[3] for (_, _, caller), c in callers.items() if caller in excluded)
+        rows.append((step, seconds, seconds / total))
+    rest = total - sum(seconds for _, seconds, _ in rows)
+    return rows + [("the rest (branch bookkeeping, tangents, point records)", rest, rest / total)]
+
+
 def measure(quick: bool = False) -> dict:
     from wheelset.continuation import continue_cycles
     from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, numbers, paper_model
@@ -145,6 +191,7 @@ def measure(quick: bool = False) -> dict:
     branch = continue_cycles(model, hopf, progress=False, **window)
     results["warm"] = {"branch": time.perf_counter() - clock, "legs": legs(model, hopf, window)}
     results["profile"] = profile(lambda: continue_cycles(model, hopf, progress=False, **window))
+    results["steps"] = steps(lambda: continue_cycles(model, hopf, progress=False, **window))
     numbers.paper_curve("LPC"), numbers.paper_curve("PD")  # compiled and cached: the next runs are warm
     results["warm"]["fold curve"] = curve_legs(model, special_point("LPC", 1), "CPC")
     results["warm"]["flip curve"] = curve_legs(model, numbers._start_of(numbers.parameter_set("paper"), "PD"),
@@ -176,6 +223,13 @@ def report(results: dict) -> None:
           f"{cold['seconds']:.2f} s, warm {warm['branch']:.2f} s" +
           (f"; AUTO-07p {auto['branch']:.2f} s (warm/AUTO {warm['branch'] / auto['branch']:.2f}, "
            f"cold/AUTO {cold['seconds'] / auto['branch']:.2f})" if auto else ""))
+    for name in first["phases"]:
+        print(f"  {name:50s} first run {first['phases'][name]:6.2f} s   cold {cold['phases'][name]:6.2f} s")
+    matcont = sum(MATCONT_SECONDS[name] for name in warm["legs"])
+    print(f"  the whole route against MATCONT's {matcont:.1f} s: first run {matcont / first['seconds']:.1f} ×, "
+          f"cold {matcont / cold['seconds']:.0f} ×, warm {matcont / warm['branch']:.0f} × faster")
+    for step, seconds, share in results["steps"]:
+        print(f"  {step:56s} {seconds:6.3f} s {share:5.0%}")
     for name, seconds in warm["legs"].items():
         print(f"  {name:28s} warm {seconds:7.3f} s   MATCONT {MATCONT_SECONDS[name]:6.1f} s   "
               f"ratio {MATCONT_SECONDS[name] / seconds:6.0f} ×")

@@ -22,11 +22,14 @@ if not auto07p.available():
                 allow_module_level=True)
 
 
-def test_auto07p_finds_the_same_special_points():
-    """LPC1, LPC2 and PD1 of the reconstruction agree to 1e-7 relative, with the same route of five points."""
-    ours = paper_branch()
-    theirs = auto07p.continue_cycles(paper_model("B27"), ours.points[3], speed_kmh=(100.0, 170.0))
-    assert [kind for kind, _, _ in theirs.special] == [s.kind for s in ours.special]
-    for (kind, speed_kmh, period), point in list(zip(theirs.special, ours.special))[:3]:
+@pytest.mark.parametrize("parameters", ["reconstruction", "paper"])
+def test_auto07p_finds_the_same_special_points(parameters):
+    """The same route, LPC1, LPC2, PD1, PD2 and the third fold LPC3 the paper does not report, each to 1e-7
+    relative, for the reconstruction and for the calibrated set."""
+    ours = paper_branch(parameters)
+    theirs = auto07p.continue_cycles(paper_model("B27", parameters=parameters), ours.points[3],
+                                     speed_kmh=(100.0, 170.0))
+    assert [kind for kind, _, _ in theirs.special] == [s.kind for s in ours.special] == ["LPC", "LPC", "PD", "PD", "LPC"]
+    for (kind, speed_kmh, period), point in zip(theirs.special, ours.special):
         assert speed_kmh == pytest.approx(point.speed_kmh, rel=1e-7), kind
         assert period == pytest.approx(point.period, rel=1e-7), kind

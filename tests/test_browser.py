@@ -92,6 +92,12 @@ WIDER_THAN_COLUMN = """() => {
     const scrolls = el.scrollWidth > el.clientWidth + 1 && getComputedStyle(el).overflowX !== "visible";
     if (box.right > limit || scrolls) wide.push(el.tagName + "." + el.className + " " + Math.round(box.width) + " px");
   }
+  // A display equation overflows its container without a scroll bar: measure what MathJax drew.
+  for (const el of document.querySelectorAll('article mjx-container[display="true"]')) {
+    const drawn = el.firstElementChild.getBoundingClientRect();
+    if (drawn.right > Math.min(limit, el.getBoundingClientRect().right + 1))
+      wide.push("display equation " + Math.round(drawn.width) + " px: " + el.textContent.slice(0, 40));
+  }
   return wide;
 }"""
 

@@ -60,6 +60,24 @@ def test_a_corrupt_or_stale_entry_is_rebuilt_not_imported(private_cache, monkeyp
     assert codegen.entry_is_valid(entry(private_cache, field), codegen.field_key(field))
 
 
+@pytest.mark.parametrize("damage", ["garbage data", "truncated index"])
+def test_damaged_numba_cache_files_are_rebuilt(private_cache, monkeypatch, damage):
+    """Numba's pickled code beside ``field.py`` is loaded by numba itself, at the first call."""
+    field = oscillator(0.375)
+    expected = field.rhs([0.5, 0.25], [0.3])
+    pycache = entry(private_cache, field) / "__pycache__"
+    data, index = sorted(pycache.glob("*.nbc")), sorted(pycache.glob("*.nbi"))
+    assert data and index, "numba wrote no cache files"
+    if damage == "garbage data":
+        for path in data:
+            path.write_bytes(os.urandom(path.stat().st_size))
+    else:
+        for path in index:
+            path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    monkeypatch.setattr(codegen, "_LOADED", {})
+    assert np.array_equal(oscillator(0.375).rhs([0.5, 0.25], [0.3]), expected)
+
+
 def test_a_directory_others_can_write_is_refused(tmp_path, monkeypatch):
     shared = tmp_path / "shared"
     shared.mkdir()

@@ -337,3 +337,32 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
     for point in periodic:
         assert point.period == pytest.approx(4 * np.pi, rel=1e-8)
         assert point.amplitude == pytest.approx(np.sqrt(-point.parameter / c), rel=1e-6)
+
+
+def test_symmetric_type_b_branch_reports_only_genuine_events():
+    """The issue's case: type-B conicity (amplitude 0.35) with the lateral force, 60–250 km/h.
+
+    It used to escape with a ShootingError while locating a fold (the
+    stopping test failed at a residual of 3.6e-14), and then reported a
+    "converged" branch point where the trial points had jumped between the
+    symmetric branch and the one splitting off it.  Every event must now be
+    located or say that it was not, and a located one must be what it says:
+    a second multiplier at 1 (LPC, BP) beside the trivial one.
+    """
+    from wheelset import WheelsetModel, conicity
+
+    model = WheelsetModel(conicity=conicity.type_b(0.35), lateral_force=True)
+    branch = continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False)
+    assert branch.special and {s.kind for s in branch.special} <= {"LPC", "BP", "PD", "NS"}
+    for special in branch.special:
+        lo, hi = sorted(special.bracket_kmh)  # in the order of arclength, which may run down in speed
+        assert lo <= special.speed_kmh + 1e-9 and special.speed_kmh <= hi + 1e-9 or not special.converged
+        if special.converged and special.kind in ("LPC", "BP"):
+            # At a fold the multiplier 1 is a Jordan block, so its pair splits like the square root of the
+            # location error (0.0044 at the fold beside the 192.14 km/h branch point); the false branch
+            # point this test was written for had 0.9535.
+            near_one = np.sort(np.abs(special.multipliers - 1.0))[:2]
+            assert near_one[1] < 1e-2, f"{special.kind} at {special.speed_kmh:.4f} km/h has multipliers {special.multipliers}"
+        if not special.converged:
+            assert special.message and special.bracket_kmh[0] != special.bracket_kmh[1]
+    assert any(s.converged for s in branch.special if s.kind == "BP")

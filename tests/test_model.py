@@ -159,10 +159,14 @@ def test_bad_input_to_the_model_is_named(model_b):
         model_b.simulate([1e-3, 0, 0, 0], 30.0, -1e-9)
     with pytest.raises(ValueError, match="four finite numbers"):
         model_b.simulate([1e-3, 0, 0], 30.0, 1.0)
-    with pytest.raises(ValueError, match="f11_mn must be a number of MN"):
+    with pytest.raises(ValueError, match="f11_mn must be a finite number of MN"):
         model_b.hopf(f11_mn="1.5e6")
-    with pytest.raises(ValueError, match="outside the physical range"):
-        model_b.hopf(f11_mn=1.5e6)  # N given where MN is asked for
+    # N given where MN is asked for: quoted back in MN, with the slip named.
+    with pytest.raises(ValueError, match=r"f11_mn = 1\.5e\+06 MN is outside the physical range 0\.01–100 MN; "
+                                         r"1\.5e\+06 N would be 1\.5 MN"):
+        model_b.hopf(f11_mn=1.5e6)
+    with pytest.raises(ValueError, match=r"f11_mn = 0\.001 MN is outside the physical range 0\.01–100 MN$"):
+        model_b.hopf(f11_mn=1e-3)
     with pytest.raises(TypeError, match="Parameters object"):
         WheelsetModel("paper")
     with pytest.raises(TypeError, match="pair"):
@@ -187,6 +191,7 @@ def test_creep_coefficient_in_the_wrong_unit_is_caught():
     ((80.0, 160.0), dict(step=-0.02), ValueError, "step must be a positive"),
     ((80.0, 160.0), dict(max_points=0), ValueError, "max_points"),
     ((80.0, 160.0), dict(max_amplitude=-1.0), ValueError, "max_amplitude"),
+    ((80.0, 160.0), dict(initial_amplitude=-1.0), ValueError, "initial_amplitude .* must be a positive"),
 ])
 def test_continue_cycles_rejects_bad_input(model_b, speed_kmh, options, error, message):
     from wheelset.continuation import continue_cycles
@@ -210,3 +215,15 @@ def test_simulation_stops_at_a_displacement_bound(model_b):
     assert abs(abs(run.y_events[0][0][0]) - 1e-3) < 1e-9 and np.abs(run.y[0]).max() <= 1e-3
     with pytest.raises(ValueError, match="max_displacement"):
         model_b.simulate([2e-3, 0, 0, 0], hopf.speed, 1.0, max_displacement=0.0)
+
+
+def test_hopf_curve_reads_like_the_curves_of_cycles(model_b):
+    """Closed form (eq.8 with a4, a7 ∝ f11) against the eigenvalue crossing, in the shared result spec."""
+    from wheelset.codim2 import hopf_curve
+
+    curve = hopf_curve(model_b, f11_mn=(0.8, 2.0), samples=4, progress=False)
+    assert curve.success and len(curve.points) == 4 and curve.special == []
+    for point in curve.points:
+        assert point.speed_kmh == pytest.approx(point.numerical_speed_kmh, abs=1e-6)
+        assert point.period == pytest.approx(2 * np.pi / point.omega) and point.amplitude == 0.0
+        assert point.parameter == pytest.approx((kmh_to_ms(point.speed_kmh), point.f11_mn * 1e6))

@@ -62,3 +62,16 @@ def test_eq25_as_printed_uses_unnormalised_q_and_conjugate_k(model_a):
 def test_eq25_bracket_is_derived_from_the_four_row_cubic_form():
     derived, (q3, p2) = symbolic.eq25_bracket()
     assert sp.simplify(derived - sp.expand(printed.eq25_bracket(q3, p2))) == 0
+
+
+def test_long_results_are_typeset_in_lines_that_fit():
+    """eq.(8)'s v_b² and eq.(14)'s fourth row are broken at top-level signs, and say the same thing."""
+    from wheelset.reproduction.typeset import WIDTH, long_equation, top_level_terms, visible_length
+
+    vb2 = sp.factor(symbolic.bifurcation_speed_squared())
+    latex = long_equation("v_b^2", vb2).data
+    lines = latex.removeprefix(r"\begin{aligned}").removesuffix(r"\end{aligned}").split(r"\\ ")
+    assert len(lines) >= 3 and all(visible_length(line) <= WIDTH + 12 for line in lines)
+    numerator, denominator = sp.fraction(vb2)
+    assert "".join(top_level_terms(sp.latex(denominator))).replace(" ", "") == sp.latex(denominator).replace(" ", "")
+    assert top_level_terms(r"a - \left(b + c\right) + d_{1 + 2}") == ["a", r"- \left(b + c\right)", "+ d_{1 + 2}"]

@@ -139,6 +139,21 @@ class HopfCurvePoint:
     numerical_speed_kmh: float
     """The speed where the eigenvalues of A0 cross the axis, located without the closed form."""
 
+    @property
+    def parameter(self) -> tuple[float, float]:
+        """(speed in m/s, f11 in N), as on the curves of cycles."""
+        return kmh_to_ms(self.speed_kmh), self.f11_mn * 1e6
+
+    @property
+    def period(self) -> float:
+        """2π/ω (s): the period of the cycles born here."""
+        return 2 * np.pi / self.omega
+
+    @property
+    def amplitude(self) -> float:
+        """0: the cycles are born with zero amplitude."""
+        return 0.0
+
 
 @dataclass(frozen=True)
 class GeneralisedHopf:
@@ -147,7 +162,11 @@ class GeneralisedHopf:
     f11_mn: float
     coefficient: float
     """MATCONT's second Lyapunov coefficient l2 = Re c2 (no 1/ω)."""
+    coefficient_invariant: float
+    """Kuznetsov's textbook l2 = Re c2 / ω."""
     converged: bool
+    bracket: tuple
+    """The two Hopf points (speed m/s, f11 N) between which l1 changed sign."""
     message: str = ""
 
 
@@ -196,14 +215,16 @@ def _generalised_hopf(model, f_a, f_b, closed_form, hopf_at) -> GeneralisedHopf:
     def l1(f):
         return hopf_at(f * 1e6, closed_form(f * 1e6)).lyapunov
 
+    bracket = tuple((closed_form(f * 1e6), f * 1e6) for f in (f_a, f_b))
     try:
         f = brentq(l1, f_a, f_b, xtol=1e-12)
     except (ValueError, RuntimeError) as err:
-        return GeneralisedHopf("GH", np.nan, 0.5 * (f_a + f_b), np.nan, False, f"not located: {err}")
+        return GeneralisedHopf("GH", np.nan, 0.5 * (f_a + f_b), np.nan, np.nan, False, bracket, f"not located: {err}")
     speed = closed_form(f * 1e6)
     p = model.parameter_vector(speed, f * 1e6)
     x0 = np.zeros(4)
     tensors = {k: model.field.derivative(x0, p, k) for k in (2, 3, 4, 5)}
     forms = [lambda *v, k=k: contract(tensors[k], *v) for k in (2, 3, 4, 5)]
     l2 = second_lyapunov_coefficient(model.field.jacobian(x0, p), *forms)
-    return GeneralisedHopf("GH", ms_to_kmh(speed), float(f), l2, True)
+    omega = hopf_at(f * 1e6, speed).omega
+    return GeneralisedHopf("GH", ms_to_kmh(speed), float(f), l2, l2 / omega, True, bracket)

@@ -33,7 +33,7 @@ from .numerics import hopf as generic_hopf
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
 from .parameters import DELTA1, DELTA2, Parameters, check_creep_coefficient  # noqa: F401 (DELTA1/2 re-exported)
-from .units import check_range, kmh_to_ms, mn_to_n, ms_to_kmh
+from .units import check_range, kmh_to_ms, ms_to_kmh
 
 SPEED = 0
 F11 = 1
@@ -124,10 +124,10 @@ class WheelsetModel:
         return Flow(self.field)
 
     # --- evaluation at a speed (m/s) ------------------------------------------
-    def parameter_vector(self, speed: float, f11: float | None = None) -> np.ndarray:
-        """The field's parameter vector at ``speed`` (m/s) and ``f11`` (N, default Table 1's)."""
+    def parameter_vector(self, speed: float, f11_n: float | None = None) -> np.ndarray:
+        """The field's parameter vector at ``speed`` (m/s) and ``f11_n`` (N, default Table 1's)."""
         P = self.parameters
-        f11 = P.f11 if f11 is None else check_creep_coefficient(f11, "f11")
+        f11 = P.f11 if f11_n is None else check_creep_coefficient(f11_n, "f11_n")
         g4, g7 = P.b / (P.r0 * P.J), P.b ** 2 / P.J
         physical = [check_speed(speed), f11, P.a1, P.a2, P.a3, P.a5, P.a6, g4, g7,
                     self.delta1 / P.m, self.delta2 / P.m]
@@ -141,7 +141,7 @@ class WheelsetModel:
 
     def linearisation(self, speed: float, f11_mn: float | None = None) -> np.ndarray:
         """A0 of eq.(4): the Jacobian at the trivial equilibrium O at ``speed`` (m/s), ``f11_mn`` (MN)."""
-        f11 = None if f11_mn is None else mn_to_n(f11_mn, "f11_mn")
+        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
         return self.field.jacobian(np.zeros(4), self.parameter_vector(speed, f11))
 
     def eigenvalues(self, speed: float, f11_mn: float | None = None) -> np.ndarray:
@@ -166,7 +166,7 @@ class WheelsetModel:
         overrides Table 1's longitudinal creep coefficient.
         """
         lo, hi = check_speed_range(bracket_kmh, "bracket_kmh")
-        f11 = None if f11_mn is None else mn_to_n(f11_mn, "f11_mn")
+        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
         try:
             point = generic_hopf.locate_hopf(self.field, np.zeros(4), self.parameter_vector(kmh_to_ms(lo), f11),
                                              SPEED, (kmh_to_ms(lo), kmh_to_ms(hi)))
@@ -204,7 +204,7 @@ class WheelsetModel:
         ``max_displacement`` (m) the run stops where |y| first reaches it (e.g. the range over which the
         conicity is fitted): ``.status`` is then 1 and ``.t_events[0]`` holds the time.
         """
-        f11 = None if f11_mn is None else mn_to_n(f11_mn, "f11_mn")
+        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
         p = self.parameter_vector(speed, f11)
         x0 = check_state(x0)
         if isinstance(t_end, bool) or not isinstance(t_end, (int, float, np.integer, np.floating)) \

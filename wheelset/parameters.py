@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from dataclasses import dataclass, fields
 from importlib import resources
 
@@ -41,17 +42,26 @@ CREEP_RANGE_N = (1e4, 1e8)
 """Physical range of a creep coefficient (N): from the §5.2 scans (0.29 MN) to far above any wheelset's."""
 
 
-def check_creep_coefficient(value, name: str = "f11") -> float:
-    """A creep coefficient in N inside ``CREEP_RANGE_N``, or a ``ValueError`` that suggests the unit slip."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ValueError(f"the creep coefficient {name} must be a finite number of N, got {value!r}")
-    lo, hi = CREEP_RANGE_N
+def check_creep_coefficient(value, name: str = "f11", unit: str = "N") -> float:
+    """A creep coefficient given in ``unit`` ("N" or "MN") inside ``CREEP_RANGE_N``, returned in N.
+
+    Out of range is a ``ValueError`` that quotes the value in the unit it was
+    given and, where the number fits the other unit, suggests the slip.
+    """
+    scale = {"N": 1.0, "MN": 1e6}[unit]
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise ValueError(f"the creep coefficient {name} must be a finite number of {unit}, got {value!r}")
+    lo, hi = (bound / scale for bound in CREEP_RANGE_N)
     if not lo <= value <= hi:
-        hint = (f"; {value:g} MN would be {value * 1e6:g} N (use {name}_mn= where a function takes MN)"
-                if value < lo else "")
-        raise ValueError(f"the creep coefficient {name} = {value:g} N is outside the physical range "
-                         f"{lo:g}–{hi:g} N{hint}")
-    return float(value)
+        if unit == "N" and value < lo:
+            hint = f"; {value:g} MN would be {value * 1e6:g} N (use {name}_mn= where a function takes MN)"
+        elif unit == "MN" and value > hi:
+            hint = f"; {value:g} N would be {value / 1e6:g} MN ({name} takes MN)"
+        else:
+            hint = ""
+        raise ValueError(f"the creep coefficient {name} = {value:g} {unit} is outside the physical range "
+                         f"{lo:g}–{hi:g} {unit}{hint}")
+    return float(value) * scale
 
 
 @dataclass(frozen=True)
@@ -86,7 +96,7 @@ class Parameters:
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
                 raise ValueError(f"parameter {f.name} must be a finite number, got {value!r}")
             if f.name in ("delta1", "delta2"):
                 continue

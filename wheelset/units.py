@@ -20,14 +20,6 @@ def ms_to_kmh(speed: float) -> float:
     return speed * KMH_PER_MS
 
 
-def mn_to_n(value_mn, name: str = "f11_mn") -> float:
-    """Convert a force coefficient from MN to N, rejecting anything that is not a finite number."""
-    if isinstance(value_mn, bool) or not isinstance(value_mn, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(value_mn):
-        raise ValueError(f"{name} must be a number of MN, got {value_mn!r}")
-    return float(value_mn) * 1e6
-
-
 def n_to_mn(value: float) -> float:
     """Convert a force coefficient from N to MN."""
     return value / 1e6

@@ -39,6 +39,7 @@ import importlib.util
 import json
 import os
 import platform
+import shutil
 import stat
 import sys
 import tempfile
@@ -404,6 +405,16 @@ def entry_is_valid(directory: Path, key: str) -> bool:
     return meta.get("key") == key and meta.get("sha256") == hashlib.sha256(source).hexdigest()
 
 
+def _raised_by_numba_cache(error: BaseException) -> bool:
+    """True if ``error`` was raised while numba loaded its cache (a damaged index or data file)."""
+    tb = error.__traceback__
+    while tb is not None:
+        if Path(tb.tb_frame.f_code.co_filename).match("numba/core/caching.py"):
+            return True
+        tb = tb.tb_next
+    return False
+
+
 def _import(path: Path, key: str):
     name = f"wheelset_field_{key[:24]}"
     spec = importlib.util.spec_from_file_location(name, path)
@@ -433,7 +444,7 @@ def compile_field(field) -> "CompiledField":
                     "generator": GENERATOR_VERSION}
             _write_atomically(directory / "field.json", json.dumps(meta, indent=1))
         module = _import(directory / "field.py", key)
-    compiled = CompiledField(module, field.dim, len(field.parameters))
+    compiled = CompiledField(module, field.dim, len(field.parameters), directory, key)
     _LOADED[key] = compiled
     return compiled
 
@@ -441,14 +452,34 @@ def compile_field(field) -> "CompiledField":
 class CompiledField:
     """Evaluations of one field by its generated module (array in, array out)."""
 
-    def __init__(self, module, dim: int, npar: int):
+    def __init__(self, module, dim: int, npar: int, directory: Path, key: str):
         self.module, self.dim, self.npar = module, dim, npar
+        self._directory, self._key = directory, key
         self.all_parameters = np.arange(npar, dtype=np.int64)
         self._scatter = {}
         for order in COMPILED_ORDERS:
             keys = derivative_keys(dim, order)
             positions = np.array([k for _, k in scatter_indices(dim, order, keys)], dtype=np.int64)
             self._scatter[order] = (len(keys), positions)
+
+    def _call(self, name: str, *args):
+        """Call a compiled function; numba's own cache files (loaded at the first call) are checked here.
+
+        Numba pickles its compiled code into ``__pycache__`` beside the
+        source, which the SHA-256 of ``field.py`` does not cover; a damaged
+        file there surfaces as an error raised inside numba's cache loader.
+        Then numba's part of the entry is deleted and the module compiled
+        afresh, once.
+        """
+        try:
+            return getattr(self.module, name)(*args)
+        except Exception as error:
+            if not _raised_by_numba_cache(error):
+                raise
+        with _locked(self._directory):
+            shutil.rmtree(self._directory / "__pycache__", ignore_errors=True)
+            self.module = _import(self._directory / "field.py", self._key)
+        return getattr(self.module, name)(*args)
 
     @staticmethod
     def _vector(x, size: int, what: str) -> np.ndarray:
@@ -459,38 +490,38 @@ class CompiledField:
 
     def rhs(self, x, p) -> np.ndarray:
         out = np.empty(self.dim)
-        self.module.f(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
+        self._call("f", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
         return out
 
     def jacobian(self, x, p) -> np.ndarray:
         out = np.empty(self.dim * self.dim)
-        self.module.jac(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
+        self._call("jac", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
         return out.reshape(self.dim, self.dim)
 
     def parameter_jacobian(self, x, p, indices=None) -> np.ndarray:
         ks = self.all_parameters if indices is None else np.asarray(indices, dtype=np.int64)
         out = np.empty(self.dim * max(len(ks), 1))
-        self.module.fp(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), ks, out)
+        self._call("fp", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), ks, out)
         return out[:self.dim * len(ks)].reshape(self.dim, len(ks))
 
     def jacobian_parameter_derivative(self, x, p) -> np.ndarray:
         out = np.empty(max(self.dim * self.dim * self.npar, 1))
-        self.module.jp(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
+        self._call("jp", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
         return out[:self.dim * self.dim * self.npar].reshape(self.dim, self.dim, self.npar)
 
     def second_form(self, x, p, u, w) -> np.ndarray:
         """``D²f(x, p)[u, w]`` for real vectors."""
         out = np.empty(self.dim)
-        self.module.d2(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"),
+        self._call("d2", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"),
                        self._vector(u, self.dim, "u"), self._vector(w, self.dim, "w"), out)
         return out
 
     def derivative(self, x, p, order: int) -> np.ndarray:
         count, positions = self._scatter[order]
         out = np.empty(count * self.dim)
-        getattr(self.module, f"tensor{order}")(self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
+        self._call(f"tensor{order}", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
         values = out.reshape(count, self.dim)
         return values[positions].T.reshape((self.dim,) + (self.dim,) * order)
 
     def integrate(self, y0, duration, p, ks, monodromy, direction, track, rtol, atol, max_steps):
-        return self.module.integrate(y0, duration, p, ks, monodromy, direction, track, rtol, atol, max_steps)
+        return self._call("integrate", y0, duration, p, ks, monodromy, direction, track, rtol, atol, max_steps)

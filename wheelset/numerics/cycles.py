@@ -18,6 +18,8 @@ within one long step would otherwise hide two flips.
 """
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -214,6 +216,10 @@ def from_hopf(flow: Flow, hopf, parameter_range, *, segments: int = 1, initial_a
     lo, hi = parameter_range
     if not lo <= hopf.parameter <= hi:
         raise ValueError(f"the Hopf point ({hopf.parameter:g}) lies outside the range [{lo:g}, {hi:g}]")
+    if isinstance(initial_amplitude, bool) or not isinstance(initial_amplitude, numbers.Real) \
+            or not 0 < initial_amplitude < math.inf:
+        raise ValueError(f"initial_amplitude (of the first cycle, in state component {amplitude_component}) "
+                         f"must be a positive finite number, got {initial_amplitude!r}")
     q = hopf.normal_form.q
     if state_scale is None:
         state_scale = 2 * np.abs(q) / abs(q[amplitude_component]) * max(initial_amplitude, 1e-300) * 100

@@ -153,6 +153,10 @@ class CurveData:
                              tuple(s.monodromy for s in self.segments))
 
 
+CRITICAL = {"LPC": 2, "PD": 2, "NS": 3}
+"""Multipliers on the unit circle along each curve, the trivial one included."""
+
+
 class CurveProblem(ContinuationProblem):
     """A curve of one kind of bifurcation of cycles (``kind`` in ``KINDS``) in the parameters ``free``."""
 
@@ -205,15 +209,6 @@ class CurveProblem(ContinuationProblem):
                                    run.peak_time))
         return out
 
-    def _cyclic(self, segments, sign) -> np.ndarray:
-        n, m = self.n, self.m
-        A = np.zeros((n * m, n * m))
-        for i, s in enumerate(segments):
-            j = (i + 1) % m
-            A[i * n:(i + 1) * n, i * n:(i + 1) * n] += s.monodromy
-            A[i * n:(i + 1) * n, j * n:(j + 1) * n] += (-sign if j == 0 else -1) * np.eye(n)
-        return A
-
     def _gradient(self, segments, w_blocks, v_blocks, period_weight: float = 0.0):
         """Gradient w.r.t. (X, T, p_a, p_b) of Σ_i w_iᵀ M_i v_i + (period_weight/m) Σ_i w_iᵀ f(φ_i).
 
@@ -259,7 +254,7 @@ class CurveProblem(ContinuationProblem):
             rows = [-self._gradient(segments, w[:n * m].reshape(m, n), v[:n * m], period_weight=v[n * m])]
             values = [sigma]
         elif self.kind == "PD":
-            A = self._cyclic(segments, -1)
+            A = self.shooting.cyclic_operator(segments, -1)
             v, sigma, w = bordered_solve(A, *self.borders)
             grad = -self._gradient(segments, w.reshape(m, n), v)
             rows, values = [grad], [sigma]
@@ -395,7 +390,7 @@ class CurveProblem(ContinuationProblem):
                               computed.segment_monodromies)
         amplitude = self.shooting.amplitude(points, period, p, evaluation.data.segments, self.amplitude_component)
         return dict(free=p[list(self.indices)].copy(), period=period, amplitude=amplitude,
-                    multipliers=orbit.multipliers, orbit=orbit, extra=extra)
+                    multipliers=orbit.multipliers, orbit=orbit, extra=extra, critical=CRITICAL[self.kind])
 
     def point(self, evaluation, u) -> CurvePoint:
         return CurvePoint(**self._point(evaluation, u))

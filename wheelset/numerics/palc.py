@@ -306,7 +306,19 @@ def locate(problem: ContinuationProblem, event, start: State, end: np.ndarray, h
         width = abs(s - b)
         b, gb = s, g
         if g == 0 or width <= settings.locate_tolerance * h:
-            converged = True
+            # A bracket can also shrink onto a jump: trial points that the corrector carried onto a crossing
+            # branch lie close in arclength but far apart in state.  (The test function itself is no guide:
+            # at a genuine branch point the tangent, and with it the BP test function, is ill-conditioned.)
+            # Beside a branch point the two branches are close, so ends on both still locate it, to their gap:
+            # accepted up to a thousandth of the step, and said.
+            gap = weighted_norm(ends[s] - ends[a], problem.weights)
+            if gap > 10 * (abs(s - a) + settings.newton_tolerance):
+                converged = gap <= 1e-3 * h
+                message = (f"the bracket shrank in arclength to {abs(s - a):.2g} but its ends lie {gap:.2g} apart "
+                           f"(the step was {h:.2g}): the corrector reached two branches there"
+                           + (", so the point is located only to that gap" if converged else ""))
+            else:
+                converged = True
             break
     else:
         message = f"no convergence in {settings.locate_iterations} iterations"

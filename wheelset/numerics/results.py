@@ -82,10 +82,28 @@ class CurvePoint:
     orbit: PeriodicOrbit | None = field(repr=False)
     extra: float | None = None
     """The curve's own extra unknown, if any (NS: cos θ of the critical pair e^{±iθ}; Hopf: ω)."""
+    critical: int = 0
+    """How many multipliers the curve's defining condition puts on the unit circle, the trivial one
+    included (fold and flip: 2, torus: 3)."""
 
     @property
     def parameters(self) -> np.ndarray:
         return self.orbit.parameters if self.orbit is not None else np.asarray(self.free)
+
+    @property
+    def parameter(self) -> tuple[float, float]:
+        """The two free parameters' values (the one-parameter ``CyclePoint.parameter``, now a pair)."""
+        return float(self.free[0]), float(self.free[1])
+
+    @property
+    def stable(self) -> bool:
+        """Stable apart from the critical multipliers: every other one strictly inside the unit circle.
+
+        On the curve the cycle is not hyperbolic, so this says whether it is stable on the side of
+        the curve where its critical multiplier moves inside.
+        """
+        others = sorted(np.asarray(self.multipliers), key=lambda mu: abs(abs(mu) - 1.0))[self.critical:]
+        return bool(all(abs(mu) < 1.0 for mu in others))
 
 
 @dataclass(frozen=True)

@@ -107,15 +107,20 @@ def cycle_frames(model, speeds_kmh, settle: float = 200.0, window: float = 1.0) 
     for s in speeds_kmh:
         run = model.simulate([1e-3, 0, 0, 0], kmh_to_ms(s), settle + window, samples=int(200 * (settle + window)))
         keep = run.t >= settle
-        runs.append((run.t[keep] - settle, run.y[:, keep]))
-    top = max(1e3 * np.abs(y[0]).max() for _, y in runs) * 1.1 or 1.0
-    yaw = max(1e3 * np.abs(y[2]).max() for _, y in runs) * 1.1 or 1.0
+        runs.append((run.t[keep] - settle, run.y[:, keep], run.y[:, ::20]))
+    top = max(1e3 * np.abs(y[0]).max() for _, y, _ in runs) * 1.1 or 1.0
+    yaw = max(1e3 * np.abs(y[2]).max() for _, y, _ in runs) * 1.1 or 1.0
     fig, (phase, wave) = plt.subplots(1, 2, figsize=(9, 3.3), dpi=FRAME_DPI)
 
     def update(k):
         phase.clear(), wave.clear()
-        t, y = runs[k]
-        phase.plot(1e3 * y[0], 1e3 * y[2], color="tab:blue")
+        t, y, transient = runs[k]
+        # Below v_b the last second is a point: the way there (from y = 1 mm) shows what attracts it.
+        phase.plot(1e3 * transient[0], 1e3 * transient[2], color="0.8", lw=0.6, label="from y = 1 mm")
+        phase.plot(1e3 * y[0], 1e3 * y[2], color="tab:blue", label=f"last {window:g} s")
+        if 1e3 * np.abs(y[0]).max() < 0.01 * top:
+            phase.plot(0, 0, "o", color="tab:blue", ms=5)
+        phase.legend(loc="upper right", fontsize=7, frameon=False)
         phase.set_xlim(-top, top), phase.set_ylim(-yaw, yaw)
         phase.set_xlabel("$y$ (mm)"), phase.set_ylabel(r"$\psi$ (mrad)")
         phase.set_title(f"v = {speeds_kmh[k]:.1f} km/h, after {settle:.0f} s", fontsize=9)

@@ -208,12 +208,13 @@ SUBSCRIPTS = {k: "₀₁₂₃₄₅₆₇₈₉"[k] if k < 10 else str(k) for k
 
 
 def codim2_diagram(ax, hopf_curve, fold_parts, flip_curve, special, paper_points=(), labels: bool = True,
-                   legend: bool = True):
+                   legend: bool = True, part_labels=None):
     """Fig.6 redrawn: the Hopf curve, the fold curve in its parts (by the sign of b), the flip curve, in (v, f11).
 
     ``fold_parts`` is a list of (label, points) (e.g. ("T₁⁺", ...)); ``special`` a list of (label, point) of
     codimension-2 points (CPC, LPPD, ... with ``.speed_kmh``, ``.f11_mn``); ``paper_points`` the paper's
-    (label, v, f11), drawn hollow.  Returns the legend's handles (drawn at the upper right if ``legend``; a
+    (label, v, f11), drawn hollow; ``part_labels`` the parts to label (default: each that can be labelled
+    off the other curves; a full view may leave short parts to a zoom).  Returns the legend's handles (drawn at the upper right if ``legend``; a
     figure with several diagrams can draw them once, with ``fig.legend``).
     """
     from matplotlib.lines import Line2D
@@ -237,14 +238,18 @@ def codim2_diagram(ax, hopf_curve, fold_parts, flip_curve, special, paper_points
     def scaled(points):
         return np.array([[(p.speed_kmh - x0) / (x1 - x0), (p.f11_mn - y0) / (y1 - y0)] for p in points])
     for k, (label, points) in enumerate(fold_parts):
+        if part_labels is not None and label not in part_labels:
+            continue
         here = scaled(points)
         visible = np.all((here > 0.05) & (here < 0.95), axis=1)
         if not visible.any():
             continue
         others = np.vstack([scaled(p) for j, (_, p) in enumerate(fold_parts) if j != k] + [scaled(flip_curve.points)])
         clearance = np.min(np.linalg.norm(here[:, None, :] - others[None, :, :], axis=2), axis=1)
-        best = points[int(np.argmax(np.where(visible, clearance, -1.0)))]
-        items.append((best.speed_kmh, best.f11_mn, label, "tab:red"))
+        best = int(np.argmax(np.where(visible, clearance, -1.0)))
+        # A part too short to be labelled off the other curves is left to a zoom.
+        if clearance[best] >= 0.04:
+            items.append((points[best].speed_kmh, points[best].f11_mn, label, "tab:red"))
     ax.set_xlabel("speed $v$ (km/h)")
     ax.set_ylabel("$f_{11}$ (MN)")
     handles = [Line2D([], [], color="tab:blue", label="Hopf curve of O"),

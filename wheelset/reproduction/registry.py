@@ -43,8 +43,9 @@ EXPLANATIONS = {
                          "coordinates; its formula on our flips gives −0.68 and −1.27 against −1.53 and −2.79: "
                          "same sign, about the same ratio, a factor 2.2 apart that we cannot explain.", "05_cycles",
                          "cycles-coefficients"),
-    "s51-pd2": ("The pair PD1/PD2 lives in a sliver of the reconstruction (a tenth of the soft directions' range "
-                "makes it vanish); ours comes at 144.16 km/h, before a third fold the paper does not report.",
+    "s51-pd2": ("The pair PD1/PD2 lives in a sliver of the reconstruction (a tenth of the range the paper's numbers "
+                "allow r0·b or δ2 makes it vanish); ours comes at 144.16 km/h, before a third fold the paper does "
+                "not report.",
                 "05_cycles", "cycles-pd2"),
     "s5-prediction": ("A prediction of the calibrated Table 1, within how far the directions the paper's numbers "
                       "leave soft move it (the calibration's sensitivity table).", "recovering_table1",

@@ -186,3 +186,51 @@ def _result(proved, threshold, count, best, best_misfit, lam0, speeds, digits, m
         r = np.abs(misfits(best, lam0, speeds, digits))
         binding = tuple(int(i) for i in np.flatnonzero(r >= 0.99 * r.max()))
     return Certificate(proved, threshold, count, best, float(best_misfit), binding, message)
+
+
+@dataclass(frozen=True)
+class Minimax:
+    """The Chebyshev fit of eq.(8) to Table 2, bracketed by a certificate."""
+
+    misfit: float
+    """The largest row misfit of the best fit found (units of the last printed digit): the optimum is ≤ it."""
+    lower_bound: float
+    """A threshold proven infeasible (``certificate``): the optimum is above it."""
+    combinations: np.ndarray
+    """(x1, x2, p, q) of the best fit."""
+    row_misfits: np.ndarray
+    binding: tuple
+    """Rows at the largest misfit (within 1e-3 units): the ones that fix the optimum."""
+    certificate: Certificate
+
+
+def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, margin: float = 0.01) -> Minimax:
+    """The smallest t such that some (x1, x2, p, q) meets every row of Table 2 to within t units.
+
+    A branch-and-bound point meeting ``start_threshold`` starts a Nelder–Mead descent over (p, q) of the
+    Chebyshev fit in (x1, x2) (``best_at``); ``certify`` then proves ``misfit − margin`` infeasible,
+    so the optimum lies in (lower_bound, misfit].
+    """
+    from scipy.optimize import minimize
+
+    lam0 = np.asarray(lam0, float)
+    V, u = np.asarray(speeds_kmh, float) / KMH_PER_MS, np.asarray(last_digits, float) / KMH_PER_MS
+    start = certify(lam0, speeds_kmh, last_digits, threshold=start_threshold)
+    if start.proved or start.best is None:
+        raise ValueError(f"no fit within {start_threshold:g} units exists ({start.message}): raise start_threshold")
+
+    def largest(pq):
+        fit = best_at(pq[0], pq[1], lam0, V, u)
+        return np.inf if fit is None else float(np.abs(misfits(fit, lam0, speeds_kmh, last_digits)).max())
+
+    descent = minimize(largest, start.best[2:], method="Nelder-Mead",
+                       options=dict(xatol=1e-12, fatol=1e-10, maxiter=4000))
+    fit = best_at(*descent.x, lam0, V, u)
+    row_misfits = misfits(fit, lam0, speeds_kmh, last_digits)
+    misfit = float(np.abs(row_misfits).max())
+    proof = certify(lam0, speeds_kmh, last_digits, threshold=misfit - margin)
+    if not proof.proved:
+        raise RuntimeError(f"the descent stopped at {misfit:.4f} units, but {misfit - margin:.4f} could not be "
+                           f"proven infeasible ({proof.message}): a better fit exists, e.g. {proof.best}")
+    binding = tuple(int(i) for i in np.flatnonzero(np.abs(row_misfits) >= misfit - 1e-3))
+    return Minimax(misfit, misfit - margin, fit, row_misfits, binding, proof)
