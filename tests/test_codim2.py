@@ -132,6 +132,23 @@ def test_flip_curve_with_a_known_turning_point():
         assert point.period == pytest.approx(2 * np.pi, rel=1e-9)
 
 
+def test_generalised_flip_where_the_cubic_coefficient_changes_sign():
+    """The half-twisting plane around the unit circle with a' = μ1·a + μ2·a³ in its turning frame: the flip
+    curve is μ1 = 0, along which the PD coefficient is μ2 itself, so the generalised flip is at (0, 0)."""
+    rho = x ** 2 + y ** 2
+    planar = [x * (1 - rho) - y, y * (1 - rho) + x]
+    flow = Flow(SymbolicVectorField(planar + half_twist(a, 1, cubic=b), (x, y, u, w), (a, b)))
+    shooting = Shooting(flow)
+    first, second = (shooting.correct([1.0, 0, 0, 0], 2 * np.pi, [mu, 0.5]) for mu in (-0.05, -0.04))
+    pd = first_special("PD", flow, 0, first, second)
+    assert pd.parameter == pytest.approx(0.0, abs=1e-10) and pd.coefficient == pytest.approx(0.5, rel=1e-6)
+    curve = minaug.track(flow, "PD", pd.orbit, (0, 1), ((-1, 1), (-1, 1)), settings=SETTINGS)
+    (gpd,) = [s for s in curve.special if s.kind == "GPD"]
+    assert gpd.converged and gpd.free == pytest.approx([0.0, 0.0], abs=1e-8)
+    assert gpd.coefficient is None, "the quintic coefficient of a GPD is not computed (minaug.GeneralisedFlip)"
+    assert all(abs(p.free[0]) < 1e-9 for p in curve.points), "the flip curve is μ1 = 0"
+
+
 def test_torus_curve_and_its_one_to_one_resonance():
     """Around the unit circle a transverse plane with u̇ = L u, L = [[r + ε, −Ω], [Ω, r − ε]], r = μ1 − μ2², Ω = μ2
     (plus a cubic damping): multipliers e^{2π(r ± i√(Ω² − ε²))}.  The NS curve is μ1 = μ2² with

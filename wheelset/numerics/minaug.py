@@ -514,7 +514,8 @@ class GeneralisedFlip(ev.Event):
     It also changes sign, through a pole, where the flip curve meets a fold
     (LPPD: the h2 of the flip normal form solves a system with a multiplier
     1 in it); a sign change in a step where the fold-flip test changes sign
-    too is that pole, not a GPD.
+    too is that pole, not a GPD.  The GPD's own coefficient, the quintic one of the flip normal form, is
+    not computed (it needs fifth derivatives along the cycle): ``coefficient`` is None.
     """
 
     kind = "GPD"
