@@ -37,7 +37,9 @@ def newest_source() -> float:
 @pytest.fixture(scope="module")
 def html(tmp_path_factory):
     existing = ROOT / "_build" / "html"
-    if (existing / "index.html").exists() and (existing / "index.html").stat().st_mtime > newest_source():
+    # Sphinx rewrites only the pages whose sources changed, but .buildinfo at the end of every build.
+    stamp = existing / ".buildinfo"
+    if (existing / "index.html").exists() and stamp.exists() and stamp.stat().st_mtime > newest_source():
         return existing
     out = tmp_path_factory.mktemp("book")
     jupyter_book = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")

@@ -7,6 +7,7 @@ kernel and no network.  ``explorer()`` is the live version for Jupyter.
 from __future__ import annotations
 
 import re
+import textwrap
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -107,21 +108,22 @@ def cycle_frames(model, speeds_kmh, settle: float = 200.0, window: float = 1.0) 
     for s in speeds_kmh:
         run = model.simulate([1e-3, 0, 0, 0], kmh_to_ms(s), settle + window, samples=int(200 * (settle + window)))
         keep = run.t >= settle
-        runs.append((run.t[keep] - settle, run.y[:, keep], run.y[:, ::20]))
+        runs.append((run.t[keep] - settle, run.y[:, keep], run.y[:, ::2]))
     top = max(1e3 * np.abs(y[0]).max() for _, y, _ in runs) * 1.1 or 1.0
     yaw = max(1e3 * np.abs(y[2]).max() for _, y, _ in runs) * 1.1 or 1.0
+    reach = max(top, 1e3 * max(np.abs(t[0]).max() for _, _, t in runs) * 1.05)
+    turn = max(yaw, 1e3 * max(np.abs(t[2]).max() for _, _, t in runs) * 1.05)
     fig, (phase, wave) = plt.subplots(1, 2, figsize=(9, 3.3), dpi=FRAME_DPI)
 
     def update(k):
         phase.clear(), wave.clear()
         t, y, transient = runs[k]
         # Below v_b the last second is a point: the way there (from y = 1 mm) shows what attracts it.
-        phase.plot(1e3 * transient[0], 1e3 * transient[2], color="0.8", lw=0.6, label="from y = 1 mm")
-        phase.plot(1e3 * y[0], 1e3 * y[2], color="tab:blue", label=f"last {window:g} s")
+        phase.plot(1e3 * transient[0], 1e3 * transient[2], color="0.8", lw=0.5)
+        phase.plot(1e3 * y[0], 1e3 * y[2], color="tab:blue")
         if 1e3 * np.abs(y[0]).max() < 0.01 * top:
             phase.plot(0, 0, "o", color="tab:blue", ms=5)
-        phase.legend(loc="upper right", fontsize=7, frameon=False)
-        phase.set_xlim(-top, top), phase.set_ylim(-yaw, yaw)
+        phase.set_xlim(-reach, reach), phase.set_ylim(-turn, turn)
         phase.set_xlabel("$y$ (mm)"), phase.set_ylabel(r"$\psi$ (mrad)")
         phase.set_title(f"v = {speeds_kmh[k]:.1f} km/h, after {settle:.0f} s", fontsize=9)
         wave.plot(t, 1e3 * y[0], color="tab:blue")
@@ -226,12 +228,13 @@ def f11_frames(model, f11_values_mn, diagram=None, speed_kmh=(100.0, 160.0), max
         figures.cycle_branch(right, branch, hopf, legend=False)
         right.set_xlim(*speed_kmh), right.set_ylim(0, 1e3 * max_amplitude + 0.5)
         found = ", ".join(f"{s.kind} {s.speed_kmh:.1f}" for s in branch.special) or "no fold or flip"
-        right.set_title(f"f₁₁ = {f11:.3f} MN: Hopf {hopf.speed_kmh:.1f} km/h; {found}", fontsize=9)
+        title = textwrap.fill(f"f₁₁ = {f11:.3f} MN: Hopf {hopf.speed_kmh:.1f} km/h; {found}", 70)
+        right.set_title(title, fontsize=9)
         if left is not None:
             left.clear()
             figures.codim2_diagram(left, *diagram, labels=False, legend=False)
             left.axhline(f11, color="0.3", lw=0.8, ls=":")
-            left.set_xlim(*speed_kmh), left.set_ylim(1.0, 1.8)
+            left.set_xlim(*speed_kmh), left.set_ylim(min(f11_values_mn) - 0.05, max(f11_values_mn) + 0.1)
             left.set_title("Fig. 6 near the slice", fontsize=9)
         fig.tight_layout()
 

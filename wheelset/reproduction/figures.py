@@ -150,14 +150,16 @@ def _inside(x, y, window) -> bool:
     return x0 <= x <= x1 and y0 <= y <= y1
 
 
-def cycle_branch(ax, branch, hopf=None, labels: bool = False, legend: bool = True, window=None, zoom=None):
+def cycle_branch(ax, branch, hopf=None, labels: bool = False, legend: bool = True, window=None, zoom=None,
+                 legend_loc: str = "upper left"):
     """A branch of cycles, amplitude max|y| (mm) against speed (km/h), as in Fig.5a.
 
     Solid blue where both ends of a segment are stable, dashed red otherwise;
     LPC points red, PD points green, others grey (labelled without overlaps if
     ``labels``, numbered along the branch: LPC₁, LPC₂, ...); the Hopf point as
     a black square; a legend of all of these and of any labelled artist
-    already drawn on ``ax``.  ``window = ((v0, v1), (y0, y1))``
+    already drawn on ``ax``, at ``legend_loc`` (a matplotlib location, or
+    "below": under the axes).  ``window = ((v0, v1), (y0, y1))``
     (km/h, mm) sets the view; ``zoom = (window, bounds)`` adds an inset at
     ``bounds`` (axes fraction: left, bottom, width, height) showing that window,
     whose special points are labelled there instead of here.
@@ -199,7 +201,11 @@ def cycle_branch(ax, branch, hopf=None, labels: bool = False, legend: bool = Tru
                    Line2D([], [], color="tab:green", marker="o", ls="", label="flip (PD)")]
         if hopf is not None:
             handles.append(Line2D([], [], color="k", marker="s", ls="", label="Hopf point"))
-        ax.legend(handles=handles + ax.get_legend_handles_labels()[0], fontsize=8, loc="upper left")
+        everything = handles + ax.get_legend_handles_labels()[0]
+        if legend_loc == "below":  # outside the axes, where it can hide nothing
+            ax.legend(handles=everything, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3)
+        else:
+            ax.legend(handles=everything, fontsize=8, loc=legend_loc)
     if labels:
         place_labels(ax, items)
 
@@ -232,7 +238,7 @@ def codim2_diagram(ax, hopf_curve, fold_parts, flip_curve, special, paper_points
         ax.plot(s.speed_kmh, s.f11_mn, marker, color=colour, ms=size, zorder=5)
         items.append((s.speed_kmh, s.f11_mn, label, colour))
     for label, v, f in paper_points:
-        ax.plot(v, f, "o", mfc="none", mec="k", ms=8, zorder=6)
+        ax.plot(v, f, "o", mfc="none", mec="k", ms=11, mew=0.9, zorder=6)  # wide enough to show our marker inside
     # Each part is labelled at its point farthest from the other curves, in the axes' own scale.
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     def scaled(points):

@@ -243,7 +243,7 @@ class Checks(list):
     """The results of ``verify``: a list of ``registry.CheckResult``, shown as a table."""
 
     HEADERS = ("number", "where", "paper", "ours", "unit", "relative difference", "last digits", "role")
-    ROLES = {"check": "independent check", "calibration": "input (agrees by construction)",
+    ROLES = {"check": "independent check", "calibration": "input (fitted to it)",
              "construction": "true by construction"}
 
     def table(self) -> Table:
@@ -251,7 +251,7 @@ class Checks(list):
                  "" if r.number.units == "1" else r.number.units, f"{r.relative_difference:+.1e}",
                  registry.format_last_digits(r.in_last_digits),
                  self.ROLES.get(r.number.role, r.number.role) + ("" if r.number.status == "reproduced" else
-                                                                 f" ({r.number.status})"))
+                                                                 f"; {r.number.status}"))
                 for r in self]
         return Table(self.HEADERS, rows, numeric=(2, 3, 5, 6), css_class="wheelset-table checks")
 
