@@ -272,7 +272,9 @@ def locate(problem: ContinuationProblem, event, start: State, end: np.ndarray, h
 
     Illinois method; a trial point whose corrector fails is replaced by the
     bracket's midpoint, and if that fails too the location ends, not
-    converged, with the bracket it reached.
+    converged, with the bracket it reached.  A bracket whose ends lie on two
+    branches (close in arclength, apart in state) counts as converged only
+    if they are within a thousandth of the step, and says so.
     """
     def trial(s):
         u, evaluation, _ = correct(problem, start.u + s * start.tangent, start.tangent,
