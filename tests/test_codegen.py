@@ -70,12 +70,13 @@ def test_damaged_numba_cache_files_are_rebuilt(private_cache, monkeypatch, damag
     assert data and index, "numba wrote no cache files"
     if damage == "garbage data":
         for path in data:
-            path.write_bytes(os.urandom(path.stat().st_size))
+            path.write_bytes(bytes(range(256)) * (path.stat().st_size // 256 + 1))
     else:
         for path in index:
             path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
     monkeypatch.setattr(codegen, "_LOADED", {})
-    assert np.array_equal(oscillator(0.375).rhs([0.5, 0.25], [0.3]), expected)
+    with pytest.warns(RuntimeWarning, match="damaged"):
+        assert np.array_equal(oscillator(0.375).rhs([0.5, 0.25], [0.3]), expected)
 
 
 def test_a_directory_others_can_write_is_refused(tmp_path, monkeypatch):

@@ -110,7 +110,7 @@ def test_fold_flip_on_the_flip_curve_and_on_the_fold_curve(fold_flip_system):
     # Off its two critical multipliers a fold cycle has −e^{βT} and −e^{−T}: stable exactly where β < 0.
     assert all(p.stable == (p.free[1] < 0) for p in fold_curve.points if abs(p.free[1]) > 1e-3)
     assert {p.stable for p in fold_curve.points} == {True, False}
-    assert fold_curve.points[0].parameter == tuple(fold_curve.points[0].free)
+    assert fold_curve.points[5].parameter == tuple(fold_curve.points[5].orbit.parameters[[0, 1]])
 
 
 def test_flip_curve_with_a_known_turning_point():

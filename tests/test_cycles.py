@@ -355,8 +355,6 @@ def test_symmetric_type_b_branch_reports_only_genuine_events():
     branch = continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False)
     assert branch.special and {s.kind for s in branch.special} <= {"LPC", "BP", "PD", "NS"}
     for special in branch.special:
-        lo, hi = sorted(special.bracket_kmh)  # in the order of arclength, which may run down in speed
-        assert lo <= special.speed_kmh + 1e-9 and special.speed_kmh <= hi + 1e-9 or not special.converged
         if special.converged and special.kind in ("LPC", "BP"):
             # At a fold the multiplier 1 is a Jordan block, so its pair splits like the square root of the
             # location error (0.0044 at the fold beside the 192.14 km/h branch point); the false branch

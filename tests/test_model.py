@@ -225,5 +225,9 @@ def test_hopf_curve_reads_like_the_curves_of_cycles(model_b):
     assert curve.success and len(curve.points) == 4 and curve.special == []
     for point in curve.points:
         assert point.speed_kmh == pytest.approx(point.numerical_speed_kmh, abs=1e-6)
-        assert point.period == pytest.approx(2 * np.pi / point.omega) and point.amplitude == 0.0
-        assert point.parameter == pytest.approx((kmh_to_ms(point.speed_kmh), point.f11_mn * 1e6))
+        # At (v, f11) = .parameter (SI) a pair of eigenvalues of A0 is on the axis, at ±2πi/.period.
+        speed, f11_n = point.parameter
+        mu = model_b.eigenvalues(speed, f11_mn=f11_n / 1e6)
+        critical = mu[np.argmin(np.abs(mu.real))]
+        assert abs(critical.real) < 1e-6 and point.period == pytest.approx(2 * np.pi / abs(critical.imag), rel=1e-8)
+        assert point.amplitude == 0.0

@@ -65,13 +65,26 @@ def test_eq25_bracket_is_derived_from_the_four_row_cubic_form():
 
 
 def test_long_results_are_typeset_in_lines_that_fit():
-    """eq.(8)'s v_b² and eq.(14)'s fourth row are broken at top-level signs, and say the same thing."""
+    """eq.(8)'s v_b² and eq.(14)'s fourth row are broken at top-level signs, and the lines say the same thing."""
     from wheelset.reproduction.typeset import WIDTH, long_equation, top_level_terms, visible_length
 
+    def lines_of(math):
+        body = math.data.removeprefix(r"\begin{aligned}").removesuffix(r"\end{aligned}")
+        return body.split(r"\\ ")
+
+    def rejoined(lines):
+        """The right-hand sides, as one string without spaces."""
+        return "".join(line.split("&", 1)[1].removeprefix("=").removeprefix(r"\quad") for line in lines).replace(" ", "")
+
     vb2 = sp.factor(symbolic.bifurcation_speed_squared())
-    latex = long_equation("v_b^2", vb2).data
-    lines = latex.removeprefix(r"\begin{aligned}").removesuffix(r"\end{aligned}").split(r"\\ ")
-    assert len(lines) >= 3 and all(visible_length(line) <= WIDTH + 12 for line in lines)
     numerator, denominator = sp.fraction(vb2)
-    assert "".join(top_level_terms(sp.latex(denominator))).replace(" ", "") == sp.latex(denominator).replace(" ", "")
+    lines = lines_of(long_equation("v_b^2", vb2))
+    assert len(lines) >= 3 and all(visible_length(line) <= WIDTH + 12 for line in lines)
+    assert lines[0].replace(" ", "") == rf"v_b^2&=\frac{{{sp.latex(numerator)}}}{{D}},".replace(" ", "")
+    assert rejoined(lines[1:]) == sp.latex(denominator).replace(" ", "")
+
+    c4 = symbolic.forms()[2][3]
+    lines = lines_of(long_equation("C_4", c4, width=30))
+    assert len(lines) >= 2 and rejoined(lines) == sp.latex(c4).replace(" ", "")
     assert top_level_terms(r"a - \left(b + c\right) + d_{1 + 2}") == ["a", r"- \left(b + c\right)", "+ d_{1 + 2}"]
+    assert top_level_terms(r"a \leftarrow b + c") == [r"a \leftarrow b", "+ c"]

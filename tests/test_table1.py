@@ -52,3 +52,16 @@ def test_plausibility_and_conventions():
     assert reconstruction.plausible_parameters(P.coefficients, 50.0, P.r0 * P.b) is None  # a 50 kg wheelset
     with pytest.raises(ValueError, match="convention"):
         reconstruction.convention_search("radians")
+
+
+def test_minimax_fit_is_bracketed_by_its_certificate():
+    """The same contradiction: the Chebyshev optimum is exactly 5 units, met by the two repeated rows."""
+    exact = reconstruction.eq8_combinations(Parameters.reconstruction().coefficients, 0.3434)
+    lam0, unit = np.append(LAM0, LAM0[4]), np.full(9, 0.01)
+    v = speeds(exact, lam0)
+    v[-1] += 10 * unit[0]
+    fit = table2_bound.minimax_fit(lam0, v, unit, start_threshold=5.5, margin=0.05)
+    assert fit.certificate.proved and fit.lower_bound < 5.0 <= fit.misfit < 5.01  # the descent: an upper bound
+    assert {4, 8} <= set(fit.binding)
+    with pytest.raises(ValueError, match="margin"):
+        table2_bound.minimax_fit(lam0, v, unit, margin=0.0)

@@ -14,7 +14,11 @@ A curve has ``.points`` (``.speed_kmh``, ``.f11_mn``, ``.period``,
 ``.amplitude``, ``.multipliers``, ``.orbit``), ``.special`` (``.kind`` in
 ``KINDS``, ``.speed_kmh``, ``.f11_mn``, ``.coefficient``, ``.converged``,
 ``.bracket``), ``.status`` and ``.message``.  f11 is in MN here, the unit of
-the paper's Fig.6.
+the paper's Fig.6.  The Hopf curve is one of equilibria, sampled on a grid
+of f11: its points have ``.speed_kmh``, ``.f11_mn``, ``.parameter``,
+``.period`` (2π/ω) and ``.amplitude`` (0) but no multipliers or orbit, and
+a GH point's ``.bracket`` is the pair of samples between which l1 changed
+sign (the point itself is located by Brent's method to 1e-12 MN).
 """
 from __future__ import annotations
 

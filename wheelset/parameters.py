@@ -46,22 +46,25 @@ def check_creep_coefficient(value, name: str = "f11", unit: str = "N") -> float:
     """A creep coefficient given in ``unit`` ("N" or "MN") inside ``CREEP_RANGE_N``, returned in N.
 
     Out of range is a ``ValueError`` that quotes the value in the unit it was
-    given and, where the number fits the other unit, suggests the slip.
+    given and, where the number read in the other unit would be in range,
+    names the slip.
     """
-    scale = {"N": 1.0, "MN": 1e6}[unit]
+    scales = {"N": 1.0, "MN": 1e6}
+    if unit not in scales:
+        raise ValueError(f"unit must be 'N' or 'MN', got {unit!r}")
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
         raise ValueError(f"the creep coefficient {name} must be a finite number of {unit}, got {value!r}")
-    lo, hi = (bound / scale for bound in CREEP_RANGE_N)
+    lo, hi = (bound / scales[unit] for bound in CREEP_RANGE_N)
     if not lo <= value <= hi:
-        if unit == "N" and value < lo:
-            hint = f"; {value:g} MN would be {value * 1e6:g} N (use {name}_mn= where a function takes MN)"
-        elif unit == "MN" and value > hi:
-            hint = f"; {value:g} N would be {value / 1e6:g} MN ({name} takes MN)"
-        else:
-            hint = ""
+        base = name.removesuffix("_mn").removesuffix("_n")
+        other, factor = ("MN", 1e6) if unit == "N" else ("N", 1e-6)
+        hint = ""
+        if CREEP_RANGE_N[0] <= value * scales[other] <= CREEP_RANGE_N[1]:
+            hint = (f"; {value:g} {other} would be {value * factor:g} {unit}"
+                    + (f" (use {base}_mn= where a function takes MN)" if unit == "N" else f" ({name} takes MN)"))
         raise ValueError(f"the creep coefficient {name} = {value:g} {unit} is outside the physical range "
                          f"{lo:g}–{hi:g} {unit}{hint}")
-    return float(value) * scale
+    return float(value) * scales[unit]
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,9 @@
 """Units at the wheelset's edges: the library works in m/s and N; km/h and MN appear only in tables, plots and keywords.
 
 Every function that takes a speed or a creep coefficient in a non-SI unit
-says so in its keyword (``speed_kmh=``, ``f11_mn=``), and converts here.
+says so in its keyword (``speed_kmh=``, ``f11_mn=``).  Speeds convert here;
+creep coefficients in ``parameters.check_creep_coefficient``, which also
+checks their range.
 """
 import math
 

@@ -43,6 +43,7 @@ import shutil
 import stat
 import sys
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -476,6 +477,9 @@ class CompiledField:
         except Exception as error:
             if not _raised_by_numba_cache(error):
                 raise
+            damage = error
+        warnings.warn(f"numba's cache beside {self._directory / 'field.py'} was damaged ({damage!r}): "
+                      f"compiling afresh", RuntimeWarning, stacklevel=3)
         with _locked(self._directory):
             shutil.rmtree(self._directory / "__pycache__", ignore_errors=True)
             self.module = _import(self._directory / "field.py", self._key)

@@ -218,11 +218,12 @@ def from_hopf(flow: Flow, hopf, parameter_range, *, segments: int = 1, initial_a
         raise ValueError(f"the Hopf point ({hopf.parameter:g}) lies outside the range [{lo:g}, {hi:g}]")
     if isinstance(initial_amplitude, bool) or not isinstance(initial_amplitude, numbers.Real) \
             or not 0 < initial_amplitude < math.inf:
-        raise ValueError(f"initial_amplitude (of the first cycle, in state component {amplitude_component}) "
+        raise ValueError(f"initial_amplitude (of the first cycle, in the units of state component "
+                         f"{amplitude_component}) "
                          f"must be a positive finite number, got {initial_amplitude!r}")
     q = hopf.normal_form.q
     if state_scale is None:
-        state_scale = 2 * np.abs(q) / abs(q[amplitude_component]) * max(initial_amplitude, 1e-300) * 100
+        state_scale = 2 * np.abs(q) / abs(q[amplitude_component]) * initial_amplitude * 100
     if parameter_scale is None:
         parameter_scale = abs(hopf.parameter) or 1.0
     first, second = first_cycles(flow, hopf, initial_amplitude, amplitude_component, segments)

@@ -82,9 +82,9 @@ class CurvePoint:
     orbit: PeriodicOrbit | None = field(repr=False)
     extra: float | None = None
     """The curve's own extra unknown, if any (NS: cos θ of the critical pair e^{±iθ}; Hopf: ω)."""
-    critical: int = 0
+    critical: int | None = None
     """How many multipliers the curve's defining condition puts on the unit circle, the trivial one
-    included (fold and flip: 2, torus: 3)."""
+    included (fold and flip: 2, torus: 3); ``stable`` needs it."""
 
     @property
     def parameters(self) -> np.ndarray:
@@ -102,6 +102,8 @@ class CurvePoint:
         On the curve the cycle is not hyperbolic, so this says whether it is stable on the side of
         the curve where its critical multiplier moves inside.
         """
+        if self.critical is None:
+            raise ValueError("this curve point does not say how many of its multipliers are critical")
         others = sorted(np.asarray(self.multipliers), key=lambda mu: abs(abs(mu) - 1.0))[self.critical:]
         return bool(all(abs(mu) < 1.0 for mu in others))
 

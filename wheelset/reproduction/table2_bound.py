@@ -73,7 +73,8 @@ def _region(lam0) -> np.ndarray:
 def _relaxation(box, lam0, V, u, t):
     """The relaxed LP over a (p, q) box, in variables centred on the box and scaled to it.
 
-    Returns (feasible, (x1, x2, p, q) at the LP's solution or None).
+    Returns (feasible, (x1, x2, p, q) at the LP's solution or None).  A program the solver cannot
+    decide counts as feasible, at the box centre: only a proven infeasibility prunes.
     """
     (p0, p1), (q0, q1) = box
     P, Q = 0.5 * (p0 + p1), 0.5 * (q0 + q1)
@@ -107,7 +108,8 @@ def _relaxation(box, lam0, V, u, t):
     if result.status == 2:
         return False, None
     if result.status != 0:
-        raise RuntimeError(f"the relaxed linear program failed on the box {box.tolist()}: {result.message}")
+        # Undecided (HiGHS reports numerical trouble on some thin boxes): never prune it, split it further.
+        return True, np.array([X[0], X[1], P, Q])
     y = result.x
     return True, np.array([X[0] + width * y[0], X[1] + width * y[1], P + hp * y[2], Q + hq * y[3]])
 
@@ -200,7 +202,7 @@ class Minimax:
     """(x1, x2, p, q) of the best fit."""
     row_misfits: np.ndarray
     binding: tuple
-    """Rows at the largest misfit (within 1e-3 units): the ones that fix the optimum."""
+    """Rows at the largest misfit (within a fifth of the margin): the ones that fix the optimum."""
     certificate: Certificate
 
 
@@ -213,11 +215,13 @@ def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, mar
     """
     from scipy.optimize import minimize
 
+    if not 0 < margin < start_threshold:
+        raise ValueError(f"margin must lie in (0, start_threshold = {start_threshold:g}), got {margin!r}")
     lam0 = np.asarray(lam0, float)
     V, u = np.asarray(speeds_kmh, float) / KMH_PER_MS, np.asarray(last_digits, float) / KMH_PER_MS
     start = certify(lam0, speeds_kmh, last_digits, threshold=start_threshold)
-    if start.proved or start.best is None:
-        raise ValueError(f"no fit within {start_threshold:g} units exists ({start.message}): raise start_threshold")
+    if start.proved or start.best is None or start.best_misfit > start_threshold:
+        raise ValueError(f"found no fit within {start_threshold:g} units ({start.message}): raise start_threshold")
 
     def largest(pq):
         fit = best_at(pq[0], pq[1], lam0, V, u)
@@ -232,5 +236,6 @@ def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, mar
     if not proof.proved:
         raise RuntimeError(f"the descent stopped at {misfit:.4f} units, but {misfit - margin:.4f} could not be "
                            f"proven infeasible ({proof.message}): a better fit exists, e.g. {proof.best}")
-    binding = tuple(int(i) for i in np.flatnonzero(np.abs(row_misfits) >= misfit - 1e-3))
+    # Nelder–Mead levels the binding rows to a few 1e-4 units: a fifth of the margin tells them apart.
+    binding = tuple(int(i) for i in np.flatnonzero(np.abs(row_misfits) >= misfit - margin / 5))
     return Minimax(misfit, misfit - margin, fit, row_misfits, binding, proof)

@@ -27,11 +27,10 @@ def top_level_terms(latex: str) -> list[str]:
     """Split a LaTeX sum at its top-level ``+``/``−`` signs (outside braces and \\left … \\right)."""
     pieces, depth, start, k = [], 0, 0, 0
     while k < len(latex):
-        if latex.startswith(r"\left", k):
-            depth, k = depth + 1, k + 5
-            continue
-        if latex.startswith(r"\right", k):
-            depth, k = depth - 1, k + 6
+        delimiter = re.match(r"\\(left|right)(?![a-zA-Z])", latex[k:])  # not \leftarrow, \rightarrow
+        if delimiter:
+            depth += 1 if delimiter.group(1) == "left" else -1
+            k += delimiter.end()
             continue
         ch = latex[k]
         depth += {"{": 1, "}": -1}.get(ch, 0)
