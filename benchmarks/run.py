@@ -112,7 +112,7 @@ def legs(model, hopf, window) -> dict:
 
 def curve_legs(model, start, kinds) -> dict:
     """A whole curve in the §5.2 box, and the time between the two points of ``kinds`` along it (warm)."""
-    from wheelset.codim2 import track
+    from wheelset.codim2 import nearest_point, track
     from wheelset.reproduction import SECTION52_BOX
 
     stamps = []
@@ -123,21 +123,24 @@ def curve_legs(model, start, kinds) -> dict:
     ends = [s for s in curve.special if s.kind == kinds]
     # The leg between the two points: the time spent on the curve points between them (the curve is traced
     # from the start outwards in two directions, so the leg is a sum over the points it contains).
-    index = [min(range(len(curve.points)), key=lambda j: abs(curve.points[j].speed_kmh - s.speed_kmh)
-                 + abs(curve.points[j].f11_mn - s.f11_mn)) for s in ends[:2]]
+    index = [nearest_point(curve, s.speed_kmh, s.f11_mn) for s in ends[:2]]
     share = (abs(index[1] - index[0]) / max(len(curve.points) - 1, 1)) if len(index) == 2 else float("nan")
     return {"whole curve": total, "points": len(curve.points), "leg share": share, "leg": share * total,
             "callbacks": len(stamps)}
 
 
-def profile(function, top: int = 8) -> list:
-    """Where a warm computation spends its time: [(function, own seconds, share)] of the ``top`` functions."""
+def profiled(function) -> dict:
+    """``pstats`` statistics of one call of ``function``: {(file, line, name): (cc, nc, own, cumulative, callers)}."""
     import cProfile
     import pstats
 
     profiler = cProfile.Profile()
     profiler.runcall(function)
-    stats = pstats.Stats(profiler).stats
+    return pstats.Stats(profiler).stats
+
+
+def by_function(stats: dict, top: int = 8) -> list:
+    """[(function, own seconds, share)] of the ``top`` functions by their own time."""
     total = sum(entry[2] for entry in stats.values())
     rows = sorted(((f"{Path(file).name}:{line} {name}", entry[2]) for (file, line, name), entry in stats.items()),
                   key=lambda row: -row[1])[:top]
@@ -152,14 +155,8 @@ STEPS = (("start: the first two cycles from the Hopf normal form", "cycles.py", 
 """The steps of a continuation, as (step, file, function, callers not counted: those inside a location)."""
 
 
-def steps(function) -> list:
-    """Where a warm computation spends its time, by step: [(step, seconds, share)], the rest last."""
-    import cProfile
-    import pstats
-
-    profiler = cProfile.Profile()
-    profiler.runcall(function)
-    stats = pstats.Stats(profiler).stats
+def by_step(stats: dict) -> list:
+    """[(step, seconds, share)] of ``STEPS`` (cumulative times), the rest last."""
     total = sum(entry[2] for entry in stats.values())
     rows = []
     for step, file, name, excluded in STEPS:
@@ -190,8 +187,8 @@ def measure(quick: bool = False) -> dict:
     clock = time.perf_counter()
     branch = continue_cycles(model, hopf, progress=False, **window)
     results["warm"] = {"branch": time.perf_counter() - clock, "legs": legs(model, hopf, window)}
-    results["profile"] = profile(lambda: continue_cycles(model, hopf, progress=False, **window))
-    results["steps"] = steps(lambda: continue_cycles(model, hopf, progress=False, **window))
+    stats = profiled(lambda: continue_cycles(model, hopf, progress=False, **window))
+    results["profile"], results["steps"] = by_function(stats), by_step(stats)
     numbers.paper_curve("LPC"), numbers.paper_curve("PD")  # compiled and cached: the next runs are warm
     results["warm"]["fold curve"] = curve_legs(model, special_point("LPC", 1), "CPC")
     results["warm"]["flip curve"] = curve_legs(model, numbers._start_of(numbers.parameter_set("paper"), "PD"),

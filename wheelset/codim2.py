@@ -112,6 +112,11 @@ def track(model: WheelsetModel, special_point: SpecialCycle, f11_mn, speed_kmh, 
                           curve.status, curve.message)
 
 
+def nearest_point(curve, speed_kmh: float, f11_mn: float) -> int:
+    """The index of the point of ``curve`` nearest (``speed_kmh``, ``f11_mn``), by |Δv| (km/h) + |Δf11| (MN)."""
+    return int(np.argmin([abs(p.speed_kmh - speed_kmh) + abs(p.f11_mn - f11_mn) for p in curve.points]))
+
+
 def crossings(curve, *, f11_mn: float | None = None, speed_kmh: float | None = None) -> list[tuple[float, float]]:
     """Where a curve of ``track`` crosses the line f11 = ``f11_mn`` (or v = ``speed_kmh``): [(km/h, MN), ...].
 

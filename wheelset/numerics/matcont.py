@@ -106,14 +106,7 @@ def period_doubling(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh) -> PeriodDoubl
     psi /= 2 * np.sum(psi * f)
     Bvv = apply(B, vc, vc)
     a = float(np.sum(psi * Bvv))
-    pairing = np.zeros(periodic.shape[1])
-    values = mesh.bases[0]
-    for j in range(mesh.ntst):
-        for c in range(mesh.ncol):
-            for k in range(mesh.ncol + 1):
-                node = j * mesh.ncol + k
-                pairing[node * n:(node + 1) * n] += values[k, c] * psi[j * mesh.ncol + c]
-    h2_system = _bordered(periodic, p_left, pairing)
+    h2_system = _bordered(periodic, p_left, _pairing_row(mesh, psi, n))
     h2_rhs = np.concatenate([(Bvv - 2 * a * f).ravel(), np.zeros(n + 1)])
     h2 = np.linalg.solve(h2_system, h2_rhs)[:-1].reshape(-1, n)
     h2c = mesh.at_collocation(h2)

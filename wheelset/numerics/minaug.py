@@ -153,8 +153,10 @@ class CurveData:
                              tuple(s.monodromy for s in self.segments))
 
 
-CRITICAL = {"LPC": 2, "PD": 2, "NS": 3}
-"""Multipliers on the unit circle along each curve, the trivial one included."""
+CRITICAL_MULTIPLIERS = {"LPC": (1.0, 1.0), "PD": (1.0, -1.0)}
+"""The multipliers a fold or a flip curve pins, the trivial 1 included."""
+CRITICAL = {**{kind: len(pinned) for kind, pinned in CRITICAL_MULTIPLIERS.items()}, "NS": 3}
+"""How many multipliers lie on the unit circle along each curve (a torus curve: 1 and the pair e^{±iθ})."""
 
 
 class CurveProblem(ContinuationProblem):
@@ -485,11 +487,9 @@ class TorusMeets(ev.Event):
     """LPNS or PDNS: a complex pair of multipliers reaches the unit circle on a fold or flip curve,
     or, on a torus curve, a fold (multiplier +1 besides the trivial one) or a flip (−1)."""
 
-    CRITICAL = {"LPC": (1.0, 1.0), "PD": (1.0, -1.0)}
-
     def __init__(self, kind: str, on: str):
         self.kind, self.on = kind, on
-        self.torus = ev.NeimarkSacker(self.CRITICAL.get(on, (1.0,)))
+        self.torus = ev.NeimarkSacker(CRITICAL_MULTIPLIERS.get(on, (1.0,)))
 
     def value(self, problem, state) -> float:
         orbit = problem.orbit(state.evaluation)

@@ -28,6 +28,7 @@ from ..continuation import continue_cycles
 from ..model import WheelsetModel
 from ..parameters import Parameters
 from . import registry
+from .numbers import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
 from .reconstruction import eq8_combinations, family_member
 
 DIRECTIONS = ("r0_b", "q", "delta2")
@@ -40,9 +41,6 @@ UNCERTAINTY = {"r0_b": 5e-4, "q": 1.5e-4, "delta2": 0.05e15}
 
 INPUTS = ("s51.lpc1.speed", "s51.lpc2.speed", "s51.pd1.speed")
 """The §5.1 numbers declared as calibration inputs (one per soft direction), chosen before computing."""
-
-SPEEDS_KMH = (100.0, 160.0)
-MAX_AMPLITUDE = 0.008
 
 
 @dataclass(frozen=True)
@@ -78,8 +76,8 @@ def model(parameters: Parameters) -> WheelsetModel:
 def section51(parameters: Parameters, stop_after: int | None = None, coefficients: bool = False):
     """The special points of the §5.1 branch for a parameter set."""
     m = model(parameters)
-    branch = continue_cycles(m, m.hopf(), speed_kmh=SPEEDS_KMH, max_amplitude=MAX_AMPLITUDE, stop_after=stop_after,
-                             coefficients=coefficients, progress=False)
+    branch = continue_cycles(m, m.hopf(), speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE,
+                             stop_after=stop_after, coefficients=coefficients, progress=False)
     return branch.special
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..codim2 import nearest_point
 from ..numerics import cycles, examples, matcont
 from ..numerics.collocation import Mesh
 from ..numerics.flow import Flow
@@ -112,7 +113,7 @@ def cusp_location_by_mesh(k: int = 2, parameters="paper", meshes=(10, 20)) -> Co
     model = paper_model("B27", None, parameters)
     curve = paper_curve("LPC", parameters)
     cusp = codim2_point("CPC", k, parameters)
-    index = int(np.argmin([abs(p.speed_kmh - cusp.speed_kmh) + abs(p.f11_mn - cusp.f11_mn) for p in curve.points]))
+    index = nearest_point(curve, cusp.speed_kmh, cusp.f11_mn)
     window = curve.points[max(index - 6, 0):index + 7]
     values, rows = {}, []
     for ntst in meshes:

@@ -16,7 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..codim2 import crossings, track
+from ..codim2 import crossings, nearest_point, track
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
 from ..continuation import continue_cycles, cycle_at
 from ..model import F11, HopfPoint, WheelsetModel
@@ -103,10 +103,10 @@ def special_point(kind: str, k: int, parameters="paper"):
 
 
 @lru_cache(maxsize=None)
-def _branch_at(P: Parameters, f11_mn: float) -> Branch:
+def _branch_at(P: Parameters, f11_mn: float, coefficients: bool = True) -> Branch:
     model = _model(P, "B27", None)
     return continue_cycles(model, model.hopf(f11_mn=f11_mn), speed_kmh=SECTION51_SPEEDS_KMH,
-                           max_amplitude=SECTION51_MAX_AMPLITUDE, progress=False)
+                           max_amplitude=SECTION51_MAX_AMPLITUDE, coefficients=coefficients, progress=False)
 
 
 def _start_of(P: Parameters, kind: str):
@@ -152,9 +152,7 @@ def flip_curve_f11_at(speed_kmh: float, parameters="paper") -> float:
 
 @lru_cache(maxsize=None)
 def _cycles_at(P: Parameters, speed_kmh: float, f11_mn: float) -> tuple:
-    model = _model(P, "B27", None)
-    branch = continue_cycles(model, model.hopf(f11_mn=f11_mn), speed_kmh=SECTION51_SPEEDS_KMH,
-                             max_amplitude=SECTION51_MAX_AMPLITUDE, coefficients=False, progress=False)
+    model, branch = _model(P, "B27", None), _branch_at(P, f11_mn, coefficients=False)
     return tuple(cycle_at(model, a, speed_kmh, other=b) for a, b in zip(branch.points, branch.points[1:])
                  if (a.speed_kmh - speed_kmh) * (b.speed_kmh - speed_kmh) <= 0 and a.speed_kmh != b.speed_kmh)
 
@@ -300,12 +298,11 @@ def fold_curve_parts(parameters="paper") -> list:
     P = parameter_set(parameters)
     curve = paper_curve("LPC", P)
     points = curve.points
-    cuts = sorted(int(np.argmin([abs(p.speed_kmh - s.speed_kmh) + abs(p.f11_mn - s.f11_mn) for p in points]))
-                  for s in curve.special if s.kind == "CPC")
-    pieces = [points[a:b + 1] for a, b in zip([0] + cuts, cuts + [len(points) - 1])]
-    lpc1 = special_point("LPC", 1, P)
-    start = min(range(len(pieces)), key=lambda k: min(abs(p.speed_kmh - lpc1.speed_kmh) + abs(p.f11_mn - P.f11 / 1e6)
-                                                      for p in pieces[k]))
+    cuts = sorted(nearest_point(curve, s.speed_kmh, s.f11_mn) for s in curve.special if s.kind == "CPC")
+    ends = list(zip([0] + cuts, cuts + [len(points) - 1]))
+    pieces = [points[a:b + 1] for a, b in ends]
+    here = nearest_point(curve, special_point("LPC", 1, P).speed_kmh, P.f11 / 1e6)
+    start = next(k for k, (a, b) in enumerate(ends) if a <= here <= b)
     order = [start] + [k for k in range(len(pieces)) if k != start and 0 < k < len(pieces) - 1] + \
             [k for k in range(len(pieces)) if k != start and not 0 < k < len(pieces) - 1]
     model = _model(P, "B27", None)
