@@ -339,28 +339,85 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
         assert point.amplitude == pytest.approx(np.sqrt(-point.parameter / c), rel=1e-6)
 
 
-def test_symmetric_type_b_branch_reports_only_genuine_events():
-    """The issue's case: type-B conicity (amplitude 0.35) with the lateral force, 60–250 km/h.
+TYPE_B_ROUTE = ["LPC", "LPC", "SBP", "SBP", "LPC", "LPC", "SBP", "SBP", "LPC"]
+"""Type-B conicity (amplitude 0.35) with F_T, 60–250 km/h: two folds, then four symmetry-breaking pitchforks,
+two of them beside folds, before the cycles approach a heteroclinic cycle between two saddle equilibria."""
 
-    It used to escape with a ShootingError while locating a fold (the
-    stopping test failed at a residual of 3.6e-14), and then reported a
-    "converged" branch point where the trial points had jumped between the
-    symmetric branch and the one splitting off it.  Every event must now be
-    located or say that it was not, and a located one must be what it says:
-    a second multiplier at 1 (LPC, BP) beside the trivial one.
-    """
+
+def type_b_branch(factor: float = 1.0):
     from wheelset import WheelsetModel, conicity
 
     model = WheelsetModel(conicity=conicity.type_b(0.35), lateral_force=True)
-    branch = continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False)
-    assert branch.special and {s.kind for s in branch.special} <= {"LPC", "BP", "PD", "NS"}
+    return model, continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False, step=0.02 * factor,
+                                  min_step=1e-5 * factor, max_step=0.3 * factor)
+
+
+def half_period_tests(model, point):
+    """det(H + I) and the fold test (the square half-period shooting Jacobian) at a point of the branch."""
+    shooting = Shooting(model.flow, symmetry=model.symmetry)
+    orbit = point.orbit
+    _, jacobian, _ = shooting.system(orbit.points, orbit.period, orbit.parameters, (), orbit.state)
+    return (np.linalg.det(orbit.half_map + np.eye(4)), np.linalg.det(jacobian))
+
+
+@pytest.fixture(scope="module")
+def type_b():
+    return type_b_branch()
+
+
+def test_symmetric_type_b_branch_tells_folds_from_pitchforks(type_b):
+    """The issue's case: the odd equations are continued as symmetric cycles over half a period.
+
+    Each pitchfork has det(H + I) changing sign across its bracket and an eigenvalue of H within 1e-6 of −1;
+    each fold, the fold test (the square Jacobian of the half-period equations) changing sign across its
+    bracket; the located points are exactly the sign changes of both between accepted points; and the branch
+    ends with a reason, not at the point limit.
+    """
+    model, branch = type_b
+    assert [s.kind for s in branch.special] == TYPE_B_ROUTE
     for special in branch.special:
-        if special.converged and special.kind in ("LPC", "BP"):
-            # At a fold the multiplier 1 is a Jordan block, so its pair splits like the square root of the
-            # location error (0.0044 at the fold beside the 192.14 km/h branch point); the false branch
-            # point this test was written for had 0.9535.
-            near_one = np.sort(np.abs(special.multipliers - 1.0))[:2]
-            assert near_one[1] < 1e-2, f"{special.kind} at {special.speed_kmh:.4f} km/h has multipliers {special.multipliers}"
-        if not special.converged:
-            assert special.message and special.bracket_kmh[0] != special.bracket_kmh[1]
-    assert any(s.converged for s in branch.special if s.kind == "BP")
+        assert special.converged, special.message
+        assert special.bracket_values[0] * special.bracket_values[1] <= 0, special
+        if special.kind == "SBP":
+            assert np.min(np.abs(special.orbit.half_multipliers + 1)) < 1e-6
+    tests = np.array([half_period_tests(model, p) for p in branch.points])
+    changes = np.sum(np.sign(tests[:-1]) != np.sign(tests[1:]), axis=0)
+    assert changes.tolist() == [TYPE_B_ROUTE.count("SBP"), TYPE_B_ROUTE.count("LPC")]
+    assert branch.status == STATUS_STOPPED and "heteroclinic" in branch.message, branch.message
+
+
+def test_type_b_route_does_not_depend_on_the_step_sizes(type_b):
+    """Steps × 0.99 and × 1.01: the same points, each within its location tolerance, and the same end."""
+    _, branch = type_b
+    for factor in (0.99, 1.01):
+        _, other = type_b_branch(factor)
+        assert [s.kind for s in other.special] == TYPE_B_ROUTE
+        assert [s.speed_kmh for s in other.special] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
+        assert other.status == STATUS_STOPPED and "heteroclinic" in other.message
+
+
+ROUTE_SCRIPT = """
+import json
+from wheelset import WheelsetModel, conicity
+from wheelset.continuation import continue_cycles
+model = WheelsetModel(conicity=conicity.type_b(0.35), lateral_force=True)
+branch = continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False)
+print(json.dumps([[s.kind, s.speed_kmh, s.converged] for s in branch.special] + [branch.message]))
+"""
+
+
+def test_type_b_route_on_a_generic_cpu_with_an_empty_cache(type_b, tmp_path):
+    """numba compiled for another target (as on a newcomer's machine), from an empty cache: the same route."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    _, branch = type_b
+    env = dict(os.environ, NUMBA_CPU_NAME="generic", WHEELSET_CACHE_DIR=str(tmp_path / "cache"), WHEELSET_PROGRESS="0")
+    out = subprocess.run([sys.executable, "-c", ROUTE_SCRIPT], env=env, capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-2000:]
+    *points, message = json.loads(out.stdout.strip().splitlines()[-1])
+    assert [kind for kind, _, _ in points] == TYPE_B_ROUTE and all(converged for _, _, converged in points)
+    assert [speed for _, speed, _ in points] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
+    assert "heteroclinic" in message

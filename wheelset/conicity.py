@@ -105,6 +105,20 @@ def nonlinearity_parameter(conicity) -> float:
     return float((conicity(0.004) - conicity(0.002)) / 2.0)
 
 
+def is_even(conicity) -> bool:
+    """True if λ(−y) = λ(y) for every y: then the wheelset's equations are odd, equivariant under x → −x.
+
+    A Gaussian sum is even when its terms pair off as (A, c, w) and (A, −c, w); a formula when
+    λ(y) − λ(−y) simplifies to 0.
+    """
+    if isinstance(conicity, GaussianSum):
+        terms = sorted(conicity.terms)
+        mirrored = sorted((A, -c if c else 0.0, w) for A, c, w in conicity.terms)
+        return terms == mirrored
+    y = ExpressionConicity.symbol
+    return sp.simplify(conicity.expression(y) - conicity.expression(-y)) == 0
+
+
 def is_symmetric(conicity, tol: float = 1e-12) -> bool:
     """True if λ'(0) = 0, the symmetric-wear condition under which B = 0 (§4.2)."""
     return abs(conicity.derivative(0.0, 1)) <= tol * max(1.0, abs(conicity.derivative(0.0, 2)))

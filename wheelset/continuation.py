@@ -89,7 +89,8 @@ def _options(step, min_step, max_step, max_points, max_amplitude, stop_after, pr
 def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, speed_kmh, *, step: float = 0.02,
                     min_step: float = 1e-5, max_step: float = 0.3, max_points: int = 400, coefficients: bool = True,
                     max_amplitude: float | None = None, stop_after: int | None = None, segments: int = 1,
-                    initial_amplitude: float = 1e-5, callback=None, progress: bool = True) -> results.Branch:
+                    initial_amplitude: float = 1e-5, callback=None, progress: bool = True,
+                    symmetric: bool | None = None) -> results.Branch:
     """Continue the cycles of ``model``'s Hopf point over ``speed_kmh = (low, high)`` (km/h).
 
     ``step``, ``min_step`` and ``max_step`` are arclength steps in the
@@ -97,7 +98,10 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, speed_kmh, *, s
     points, once the amplitude exceeds ``max_amplitude`` (m, e.g. the range
     in which a fitted conicity is valid), or after ``stop_after`` special
     points (as MATCONT stops at a bifurcation).  ``callback(point)`` sees
-    each point as it is accepted.
+    each point as it is accepted.  ``symmetric`` (default: whenever the
+    model is odd, ``model.symmetry``) continues symmetric cycles over half a
+    period, where folds and symmetry-breaking pitchforks (kind "SBP") are told
+    apart by construction (``numerics.shooting``).
     """
     _check_model(model, hopf_point)
     lo, hi = check_speed_range(speed_kmh)
@@ -105,7 +109,11 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, speed_kmh, *, s
         raise ValueError(f"the Hopf point at {hopf_point.speed_kmh:.6g} km/h lies outside speed_kmh = "
                          f"[{lo:g}, {hi:g}] km/h")
     settings, stop, bar = _options(step, min_step, max_step, max_points, max_amplitude, stop_after, progress)
+    if symmetric and model.symmetry is None:
+        raise ValueError("symmetric=True needs odd equations (an even conicity): this model has none")
+    symmetry = model.symmetry if symmetric is None or symmetric else None
     branch = cycles.from_hopf(model.flow, hopf_point, (kmh_to_ms(lo), kmh_to_ms(hi)), segments=segments,
+                              symmetry=symmetry,
                               initial_amplitude=initial_amplitude, settings=settings, coefficients=coefficients,
                               stop=stop, stop_after=stop_after, callback=callback, progress=bar,
                               label=describe_speed)

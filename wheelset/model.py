@@ -28,7 +28,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from . import linear
-from .conicity import type_b
+from .conicity import is_even, type_b
 from .numerics import hopf as generic_hopf
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
@@ -117,6 +117,12 @@ class WheelsetModel:
         ]
         parameters = (v, f11, a1, a2, a3, a5, a6, g4, g7, d1, d2) + lam_symbols
         return SymbolicVectorField(rhs, (x1, x2, x3, x4), parameters), np.asarray(lam_values, dtype=float)
+
+    @cached_property
+    def symmetry(self) -> np.ndarray | None:
+        """S = −I if the equations are odd (an even conicity; F_T is odd), so that symmetric cycles
+        x(t + T/2) = −x(t) exist and are continued over half a period; None otherwise (eq.(27) is not even)."""
+        return -np.eye(4) if is_even(self.conicity) else None
 
     @cached_property
     def flow(self) -> Flow:

@@ -26,11 +26,12 @@ from functools import cached_property
 import numpy as np
 
 from . import events as ev
+from . import homoclinic
 from .flow import Flow, IntegrationError
 from .palc import ContinuationSettings, continuation, correct, CorrectorFailure
 from .problem import ContinuationProblem, Evaluation
 from .results import Branch, CyclePoint, SpecialCycle
-from .shooting import PeriodicOrbit, Shooting, ShootingError
+from .shooting import PeriodicOrbit, Shooting, ShootingError, check_symmetry
 
 MAX_MULTIPLIER_JUMP = 0.1
 """Largest accepted change of a Floquet multiplier of modulus ≤ 2 between consecutive points."""
@@ -38,6 +39,11 @@ MAX_MULTIPLIER_JUMP = 0.1
 
 class ContinuationError(RuntimeError):
     """A continuation could not start: says where, and what was tried."""
+
+
+def watched_multipliers(orbit: PeriodicOrbit) -> np.ndarray:
+    """The multipliers the events test: those of the half-period map for a symmetric cycle, else the Floquet ones."""
+    return orbit.multipliers if orbit.half_map is None else orbit.half_multipliers
 
 
 def multiplier_jump(old: np.ndarray, new: np.ndarray) -> float:
@@ -117,7 +123,8 @@ class PeriodicOrbitProblem(ContinuationProblem):
         self.reference = self.unpack(u)[0][0].copy()
 
     def step_change(self, previous, current) -> float:
-        return multiplier_jump(previous.data.orbit.multipliers, current.data.orbit.multipliers) / MAX_MULTIPLIER_JUMP
+        return multiplier_jump(watched_multipliers(previous.data.orbit),
+                               watched_multipliers(current.data.orbit)) / MAX_MULTIPLIER_JUMP
 
     def orbit(self, evaluation) -> PeriodicOrbit:
         return evaluation.data.orbit
@@ -126,7 +133,7 @@ class PeriodicOrbitProblem(ContinuationProblem):
         points, period, p = self.unpack(u)
         computed = evaluation.data.orbit
         orbit = PeriodicOrbit(points.copy(), period, p, computed.monodromy, computed.multipliers,
-                              computed.segment_monodromies)
+                              computed.segment_monodromies, computed.half_map, computed.symmetry)
         amplitude = self.shooting.amplitude(points, period, p, evaluation.data.runs, self.amplitude_component)
         return dict(parameter=float(u[-1]), period=period, amplitude=amplitude, multipliers=orbit.multipliers,
                     stable=orbit.stable, orbit=orbit)
@@ -138,7 +145,7 @@ class PeriodicOrbitProblem(ContinuationProblem):
         bracket = (float(located.bracket[0][0]), float(located.bracket[1][0]))
         return SpecialCycle(**self._cycle(located.state.evaluation, located.state.u), kind=kind,
                             coefficient=coefficient, coefficient_invariant=invariant, converged=located.converged,
-                            bracket=bracket, message=message)
+                            bracket=bracket, message=message, bracket_values=located.bracket_values)
 
     def describe(self, u) -> str:
         return self.label(u) if self.label is not None else f"parameter {u[-1]:.8g}"
@@ -150,8 +157,11 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return self.evaluate(u)
 
 
-def cycle_events(coefficients: bool = True) -> tuple:
-    """The events watched along a branch of cycles."""
+def cycle_events(coefficients: bool = True, symmetric: bool = False) -> tuple:
+    """The events watched along a branch of cycles (of symmetric cycles: folds, pitchforks, tori; ``events``)."""
+    if symmetric:
+        return (ev.Fold(coefficients=coefficients, bordered=True), ev.SymmetryBreaking(), ev.NeimarkSacker(),
+                ev.BranchPoint())
     return (ev.Fold(coefficients=coefficients), ev.PeriodDoubling(coefficients=coefficients), ev.NeimarkSacker(),
             ev.BranchPoint())
 
@@ -160,15 +170,18 @@ def from_orbits(flow: Flow, first: PeriodicOrbit, second: PeriodicOrbit, paramet
                 *, state_scale, period_scale: float, parameter_scale: float, segments: int = 1,
                 amplitude_component: int = 0, settings: ContinuationSettings | None = None,
                 coefficients: bool = True, stop=None, stop_after: int | None = None, callback=None,
-                progress=None, label=None) -> Branch:
+                progress=None, label=None, symmetry=None, homoclinic_distance: float = homoclinic.DISTANCE) -> Branch:
     """Continue the branch through two nearby orbits ``first`` → ``second`` (same number of segments).
 
     ``stop(point)`` may end the branch with a message; ``progress(problem)``
     makes a ``palc.ProgressBar``; ``label(u)`` says where a point is, for
-    progress and messages (default: the parameter's value).
+    progress and messages (default: the parameter's value).  With
+    ``symmetry = S`` the orbits are symmetric cycles over half a period (``shooting``).
+    The branch also ends, saying so, where its cycles approach a homoclinic or heteroclinic orbit
+    (``homoclinic``: within ``homoclinic_distance`` of an equilibrium, relative to their size).
     """
     settings = ContinuationSettings() if settings is None else settings
-    shooting = Shooting(flow, segments)
+    shooting = Shooting(flow, segments, symmetry=symmetry)
     problem = PeriodicOrbitProblem(shooting, first.parameters, parameter_index, state_scale=state_scale,
                                    period_scale=period_scale, parameter_scale=parameter_scale,
                                    amplitude_component=amplitude_component, label=label)
@@ -177,14 +190,20 @@ def from_orbits(flow: Flow, first: PeriodicOrbit, second: PeriodicOrbit, paramet
     then = problem.evaluation_of(second)
     if progress is not None:
         progress = progress(problem)
-    return continuation(problem, start, then, settings, cycle_events(coefficients),
-                        inside=lambda u: lo <= u[-1] <= hi, stop=stop, stop_after=stop_after, callback=callback,
+    global_stop = homoclinic.HomoclinicStop(flow, problem, homoclinic_distance,
+                                            describe=lambda point: problem.describe(problem.pack(point.orbit)))
+
+    def stops(point):
+        return (stop(point) if stop is not None else None) or global_stop(point)
+
+    return continuation(problem, start, then, settings, cycle_events(coefficients, symmetry is not None),
+                        inside=lambda u: lo <= u[-1] <= hi, stop=stops, stop_after=stop_after, callback=callback,
                         progress=progress)
 
 
-def first_cycles(flow: Flow, hopf, amplitude: float, amplitude_component: int, segments: int = 1):
+def first_cycles(flow: Flow, hopf, amplitude: float, amplitude_component: int, segments: int = 1, symmetry=None):
     """The two cycles of amplitudes ``amplitude`` and ``2·amplitude`` predicted by the Hopf normal form."""
-    shooting = Shooting(flow, segments)
+    shooting = Shooting(flow, segments, symmetry=symmetry)
     q = hopf.normal_form.q
 
     def start(size):
@@ -204,14 +223,16 @@ def first_cycles(flow: Flow, hopf, amplitude: float, amplitude_component: int, s
 
 def from_hopf(flow: Flow, hopf, parameter_range, *, segments: int = 1, initial_amplitude: float = 1e-5,
               amplitude_component: int = 0, state_scale=None, parameter_scale: float | None = None,
-              **options) -> Branch:
+              symmetry=None, **options) -> Branch:
     """Continue the cycles born at ``hopf`` while its parameter stays in ``parameter_range``.
 
     ``initial_amplitude`` is the first cycle's amplitude in component
     ``amplitude_component``; ``state_scale`` (per component, default from the
     Hopf eigenvector) and ``parameter_scale`` (default |p_H|) set the weights
     of the states and the parameter in the arclength; the period is scaled by
-    2π/ω.  Further ``options`` are those of ``from_orbits``.
+    2π/ω.  With ``symmetry = S`` (checked: the field must be equivariant, and the Hopf eigenvector odd,
+    ``S q = −q``, so that the cycles born there are symmetric) the cycles are continued over half a period.
+    Further ``options`` are those of ``from_orbits``.
     """
     lo, hi = parameter_range
     if not lo <= hopf.parameter <= hi:
@@ -226,10 +247,15 @@ def from_hopf(flow: Flow, hopf, parameter_range, *, segments: int = 1, initial_a
         state_scale = 2 * np.abs(q) / abs(q[amplitude_component]) * initial_amplitude * 100
     if parameter_scale is None:
         parameter_scale = abs(hopf.parameter) or 1.0
-    first, second = first_cycles(flow, hopf, initial_amplitude, amplitude_component, segments)
+    if symmetry is not None:
+        symmetry = check_symmetry(flow, symmetry, hopf.parameters)
+        if not np.allclose(symmetry @ q, -q, atol=1e-9):
+            raise ValueError("the Hopf eigenvector q is not odd under the symmetry (S q ≠ −q): the cycles born here "
+                             "are not symmetric in the sense x(t + T/2) = S x(t)")
+    first, second = first_cycles(flow, hopf, initial_amplitude, amplitude_component, segments, symmetry)
     return from_orbits(flow, first, second, hopf.parameter_index, (lo, hi), state_scale=state_scale,
                        period_scale=2 * np.pi / hopf.omega, parameter_scale=parameter_scale, segments=segments,
-                       amplitude_component=amplitude_component, **options)
+                       amplitude_component=amplitude_component, symmetry=symmetry, **options)
 
 
 def from_period_doubling(flow: Flow, pd: SpecialCycle, parameter_index: int, parameter_range, *, state_scale,
@@ -285,7 +311,8 @@ def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: in
     """
     p = np.array(near.orbit.parameters, dtype=float)
     p[parameter_index] = parameter
-    shooting = Shooting(flow, len(near.orbit.points) if segments is None else segments)
+    shooting = Shooting(flow, len(near.orbit.points) if segments is None else segments,
+                        symmetry=near.orbit.symmetry)
     state, period = near.orbit.state, near.period
     if other is not None and other.parameter != near.parameter:
         t = (parameter - near.parameter) / (other.parameter - near.parameter)

@@ -17,12 +17,27 @@ On a branch of cycles (one parameter):
 * ``BranchPoint`` (BP): the determinant of the Jacobian bordered by the
   tangent changes sign.  At a fold it does not (the curve is regular
   there); at a branch point, such as a symmetry-breaking pitchfork of the
-  symmetric cycles of an equivariant system (a multiplier through +1 with
-  no fold), it does.
+  symmetric cycles of an equivariant system continued over a whole period
+  (a multiplier through +1 with no fold), it does.
+
+On a branch of symmetric cycles (``shooting``: half a period, ``H = S Φ(T/2)``):
+
+* ``Fold`` again: the square Jacobian of the half-period equations,
+  ``∂(S φ(T/2) − x_0, phase)/∂(x, T)``, is singular exactly where ``H`` has
+  a second +1 (a Jordan block with the trivial one); its determinant is the
+  test, never the eigenvalues one by one, which split like the square root
+  of the error there;
+* ``SymmetryBreaking`` (SBP): ``det(H + I)`` changes sign, an eigenvalue of
+  ``H`` through −1: a pitchfork, where the pair of asymmetric cycles
+  ``x(t)``, ``S x(t + T/2)`` branches off;
+* ``NeimarkSacker`` on the eigenvalues of ``H``.  A flip of a symmetric cycle
+  (``M = H²`` through −1) needs ``H``'s pair at ±i: codimension 2, not watched.
 
 The codimension-2 events of curves in two parameters are in ``minaug``.
 """
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 
@@ -44,6 +59,13 @@ class Event:
         """Normal-form coefficients at the located point: ``(coefficient, coefficient_invariant)``."""
         return None, None
 
+    def confirm(self, problem, located):
+        """A converged location, checked against what the event claims (e.g. a multiplier at −1); by default as is.
+
+        Returns the ``Located`` unchanged, or marked not converged with a message saying why.
+        """
+        return located
+
     def special_point(self, problem, located):
         message = located.message
         try:
@@ -64,14 +86,21 @@ def normalised_determinant(matrix: np.ndarray) -> float:
 
 
 class Fold(Event):
-    """LPC: a turning point of the branch in its parameter."""
+    """LPC: a turning point of the branch in its parameter.
+
+    The test is the parameter component of the tangent; with ``bordered``, the normalised determinant of the
+    square Jacobian ∂F/∂(X, T) (for symmetric cycles, where no pitchfork makes that matrix singular too).
+    """
 
     kind = "LPC"
 
-    def __init__(self, position: int = -1, coefficients: bool = True):
-        self.position, self.coefficients = position, coefficients
+    def __init__(self, position: int = -1, coefficients: bool = True, bordered: bool = False):
+        self.position, self.coefficients, self.bordered = position, coefficients, bordered
 
     def value(self, problem, state) -> float:
+        if self.bordered:
+            jacobian = state.evaluation.jacobian
+            return normalised_determinant(jacobian[:, :jacobian.shape[0]])
         return float(state.tangent[self.position])
 
     def describe(self, problem, state):
@@ -98,6 +127,10 @@ class PeriodDoubling(Event):
             return None, None
         flip = flip_coefficients(problem.flow, problem.orbit(state.evaluation))
         return flip.rescaled, flip.physical
+
+    def confirm(self, problem, located):
+        return confirm_multiplier(located, problem.orbit(located.state.evaluation).multipliers, -1.0,
+                                  "Floquet multiplier")
 
 
 def complex_pairs(multipliers: np.ndarray, tolerance: float = 1e-8) -> np.ndarray:
@@ -127,7 +160,9 @@ class NeimarkSacker(Event):
         self.critical = tuple(critical)
 
     def pairs(self, state) -> np.ndarray:
-        return complex_pairs(without(state.evaluation.data.orbit.multipliers, self.critical))
+        orbit = state.evaluation.data.orbit
+        multipliers = orbit.multipliers if orbit.half_map is None else orbit.half_multipliers
+        return complex_pairs(without(multipliers, self.critical))
 
     def value(self, problem, state) -> float:
         pairs = self.pairs(state)
@@ -140,6 +175,34 @@ class NeimarkSacker(Event):
         if not super().crossed(before, after, old_state, new_state):
             return False
         return self.pairs(old_state).size == self.pairs(new_state).size
+
+
+CRITICAL_TOLERANCE = 1e-6
+"""How close to its critical value (−1 for PD and SBP) the multiplier of a located point must be."""
+
+
+def confirm_multiplier(located, multipliers, target: float, name: str):
+    """``located``, or a copy marked not converged if no multiplier lies within ``CRITICAL_TOLERANCE`` of ``target``."""
+    nearest = multipliers[int(np.argmin(np.abs(multipliers - target)))]
+    if abs(nearest - target) <= CRITICAL_TOLERANCE:
+        return located
+    return replace(located, converged=False,
+                   message=(located.message + "; " if located.message else "") +
+                   f"the bracket converged, but the {name} nearest {target:+g} is {complex(nearest):.8g}")
+
+
+class SymmetryBreaking(Event):
+    """SBP: an eigenvalue of the half-period map H through −1, a symmetry-breaking pitchfork of symmetric cycles."""
+
+    kind = "SBP"
+
+    def value(self, problem, state) -> float:
+        H = problem.orbit(state.evaluation).half_map
+        return normalised_determinant(H + np.eye(H.shape[0]))
+
+    def confirm(self, problem, located):
+        return confirm_multiplier(located, problem.orbit(located.state.evaluation).half_multipliers, -1.0,
+                                  "eigenvalue of the half-period map")
 
 
 class BranchPoint(Event):

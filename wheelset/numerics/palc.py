@@ -90,6 +90,10 @@ class Located:
     bracket: tuple
     """The free parameters' values at the two ends of the final bracket."""
     message: str
+    bracket_values: tuple = (np.nan, np.nan)
+    """The event's test function at the two ends of the final bracket (opposite signs, or one of them 0)."""
+    position: float = np.nan
+    """Where in the step (arclength from its start) the point lies: events found in one step are ordered by it."""
 
 
 def weighted_norm(vector: np.ndarray, weights: np.ndarray) -> float:
@@ -230,7 +234,8 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
         for event, before, after in zip(events, values, new_values):
             if event.crossed(before, after, current, new):
                 located = locate(problem, event, current, new.u, h, before, after, settings)
-                found.append(event.special_point(problem, located))
+                found.append((located.position, event.special_point(problem, located)))
+        found = [point for _, point in sorted(found, key=lambda item: item[0])]
         special += found
         problem.accept(new.u, new.evaluation)
         point = problem.point(new.evaluation, new.u)
@@ -285,6 +290,7 @@ def locate(problem: ContinuationProblem, event, start: State, end: np.ndarray, h
 
     a, b, ga, gb = 0.0, h, g0, g1
     ends = {0.0: start.u, h: end}
+    values = {0.0: g0, h: g1}
     best, converged, message = None, False, ""
     for _ in range(settings.locate_iterations):
         s = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
@@ -301,6 +307,7 @@ def locate(problem: ContinuationProblem, event, start: State, end: np.ndarray, h
                 break
         best = state
         ends[s] = state.u
+        values[s] = g
         if np.sign(g) == np.sign(gb):
             ga *= 0.5
         else:
@@ -328,4 +335,6 @@ def locate(problem: ContinuationProblem, event, start: State, end: np.ndarray, h
         best = start
     lower, upper = sorted((a, b))
     bracket = (problem.free_values(ends[lower]), problem.free_values(ends[upper]))
-    return Located(best, converged, bracket, message)
+    position = 0.5 * (a + b) if np.isfinite(a + b) else np.nan
+    located = Located(best, converged, bracket, message, (float(values[lower]), float(values[upper])), position)
+    return event.confirm(problem, located) if located.converged else located

@@ -68,6 +68,8 @@ class SpecialCycle(CyclePoint):
     bracket: tuple[float, float] = (np.nan, np.nan)
     """Continued-parameter values at the two ends of the final bracket of the location."""
     message: str = ""
+    bracket_values: tuple[float, float] = (np.nan, np.nan)
+    """The event's test function at the two ends of the final bracket (opposite signs, or one of them 0)."""
 
 
 @dataclass(frozen=True)

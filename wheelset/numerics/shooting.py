@@ -15,6 +15,18 @@ operator is ``M ∓ I``); more segments keep the Jacobian well conditioned
 when the flow expands strongly.  The monodromy is the product of the
 segment matrices; its eigenvalues are the Floquet multipliers, one of which
 is exactly 1.
+
+**Symmetric cycles.**  If the field is equivariant under a linear involution
+``S`` (``f(Sx) = S f(x)``, e.g. ``S = −I`` for an odd field), a cycle with
+``x(t + T/2) = S x(t)`` is found from half a period: the last boundary
+condition is ``S φ(T/(2m); x_{m−1}) − x_0 = 0``.  Its linearisation is the
+half-period map ``H = S Φ(T/2)`` (Φ the state-transition matrix over half a
+period), the monodromy is ``M = H²``, and ``H`` itself always has the trivial
+eigenvalue +1 (``H f(x_0) = f(x_0)``).  A second +1 of ``H`` is a fold of
+symmetric cycles, a −1 a symmetry-breaking pitchfork: both give ``M`` a
+second multiplier +1, but only the half-period problem tells them apart
+(and it cannot step onto the asymmetric branch that crosses at a pitchfork,
+whose cycles are not symmetric).
 """
 from __future__ import annotations
 
@@ -30,8 +42,17 @@ class ShootingError(RuntimeError):
 
 
 def sorted_multipliers(M: np.ndarray) -> np.ndarray:
+    """The eigenvalues of ``M``, largest modulus first."""
     mu = np.linalg.eigvals(M)
     return mu[np.argsort(-np.abs(mu))]
+
+
+def monodromy_product(segment_monodromies) -> np.ndarray:
+    """M_{m−1} ⋯ M_1 M_0: the state-transition matrix over consecutive segments."""
+    product = np.eye(len(segment_monodromies[0]))
+    for M in segment_monodromies:
+        product = M @ product
+    return product
 
 
 @dataclass(frozen=True)
@@ -44,6 +65,16 @@ class PeriodicOrbit:
     monodromy: np.ndarray
     multipliers: np.ndarray = field(repr=False)
     segment_monodromies: tuple = field(default=(), repr=False)
+    half_map: np.ndarray | None = field(default=None, repr=False)
+    """For a symmetric cycle (``Shooting(symmetry=S)``), H = S Φ(T/2), with ``monodromy`` = H²; else None.
+    The points then cover half a period."""
+    symmetry: np.ndarray | None = field(default=None, repr=False)
+    """S, for a symmetric cycle."""
+
+    @property
+    def half_multipliers(self) -> np.ndarray | None:
+        """The eigenvalues of the half-period map H (one of them the trivial +1), or None."""
+        return None if self.half_map is None else sorted_multipliers(self.half_map)
 
     @property
     def state(self) -> np.ndarray:
@@ -65,13 +96,50 @@ class PeriodicOrbit:
         return bool(np.all(np.abs(self.nontrivial_multipliers) < 1.0))
 
 
-class Shooting:
-    """The shooting equations of ``flow`` with ``segments`` intervals, integrated to ``rtol``/``atol``."""
+def check_symmetry(flow: Flow, symmetry, parameters, samples: int = 5, seed: int = 0) -> np.ndarray:
+    """The matrix ``S`` of a linear involution under which ``flow``'s field is equivariant at ``parameters``.
 
-    def __init__(self, flow: Flow, segments: int = 1, rtol: float = 1e-11, atol: float = 1e-14):
+    Checked numerically at a few random states (``S² = I``, ``f(Sx) = S f(x)``);
+    a ``ValueError`` says which fails.
+    """
+    S = np.asarray(symmetry, dtype=float)
+    n = flow.dim
+    if S.shape != (n, n):
+        raise ValueError(f"symmetry must be an {n}×{n} matrix, got shape {S.shape}")
+    if not np.allclose(S @ S, np.eye(n), atol=1e-12):
+        raise ValueError("symmetry must be an involution (S² = I)")
+    rng = np.random.default_rng(seed)
+    for _ in range(samples):
+        x = rng.standard_normal(n) * 1e-3
+        f, g = flow.rhs(S @ x, parameters), S @ flow.rhs(x, parameters)
+        if np.linalg.norm(f - g) > 1e-9 * max(np.linalg.norm(g), 1e-300):
+            raise ValueError(f"the field is not equivariant under the symmetry at these parameters: "
+                             f"|f(Sx) − S f(x)| = {np.linalg.norm(f - g):.3g} at x = {x}")
+    return S
+
+
+class Shooting:
+    """The shooting equations of ``flow`` with ``segments`` intervals, integrated to ``rtol``/``atol``.
+
+    With ``symmetry = S`` the segments cover half a period and the last one closes with ``S`` (symmetric cycles,
+    module docstring); the caller checks equivariance (``check_symmetry``).
+    """
+
+    def __init__(self, flow: Flow, segments: int = 1, rtol: float = 1e-11, atol: float = 1e-14, symmetry=None):
         if int(segments) != segments or segments < 1:
             raise ValueError(f"segments must be a whole number ≥ 1, got {segments!r}")
         self.flow, self.segments, self.rtol, self.atol = flow, int(segments), rtol, atol
+        self.symmetry = None if symmetry is None else np.asarray(symmetry, dtype=float)
+        # The segments span the whole period, or half of it for a symmetric cycle.
+        self.fraction = 1.0 if self.symmetry is None else 0.5
+
+    def span(self, period: float) -> float:
+        """The time one segment covers."""
+        return period * self.fraction / self.segments
+
+    def _close(self, vector: np.ndarray) -> np.ndarray:
+        """The wrap-around map applied to an end point's vector (identity, or S for a symmetric cycle)."""
+        return vector if self.symmetry is None else self.symmetry @ vector
 
     @property
     def dim(self) -> int:
@@ -79,7 +147,7 @@ class Shooting:
 
     def runs(self, points, period: float, p, sensitivities=(), track: int | None = None) -> list[FlowResult]:
         """One variational integration per segment (monodromy and the given parameter sensitivities)."""
-        return [self.flow.run(x, period / self.segments, p, monodromy=True, sensitivities=sensitivities,
+        return [self.flow.run(x, self.span(period), p, monodromy=True, sensitivities=sensitivities,
                               track=track, rtol=self.rtol, atol=self.atol) for x in points]
 
     def system(self, points, period: float, p, free=(), reference=None, track: int | None = None):
@@ -105,13 +173,14 @@ class Shooting:
         jacobian = np.zeros((size, size + free))
         for i, run in enumerate(runs):
             j = (i + 1) % m
+            close = self._close if j == 0 else (lambda vector: vector)
             rows = slice(i * n, (i + 1) * n)
-            residual[rows] = run.x - points[j]
-            jacobian[rows, i * n:(i + 1) * n] += run.monodromy
+            residual[rows] = close(run.x) - points[j]
+            jacobian[rows, i * n:(i + 1) * n] += close(run.monodromy)
             jacobian[rows, j * n:(j + 1) * n] -= np.eye(n)
-            jacobian[rows, n * m] = run.f / m
+            jacobian[rows, n * m] = close(run.f) * self.fraction / m
             if free:
-                jacobian[rows, n * m + 1:] = run.sensitivity
+                jacobian[rows, n * m + 1:] = close(run.sensitivity)
         f_ref = self.flow.rhs(reference, p)
         residual[-1] = f_ref @ (points[0] - reference)
         jacobian[-1, :n] = f_ref
@@ -121,30 +190,32 @@ class Shooting:
         """The nm×nm linearisation of the boundary condition: M_i on the diagonal, −I after it.
 
         ``sign = +1`` closes the cycle with −I (kernel: multiplier +1, for m = 1
-        ``M − I``); ``sign = −1`` with +I (kernel: multiplier −1, ``M + I``).
+        ``M − I``); ``sign = −1`` with +I (kernel: multiplier −1, ``M + I``).  For a symmetric cycle the last
+        block is ``S M_{m−1}``: the kernels are those of ``H ∓ I``.
         """
         n, m = self.dim, self.segments
         A = np.zeros((n * m, n * m))
         for i, run in enumerate(runs):
             j = (i + 1) % m
-            A[i * n:(i + 1) * n, i * n:(i + 1) * n] += run.monodromy
+            A[i * n:(i + 1) * n, i * n:(i + 1) * n] += self._close(run.monodromy) if j == 0 else run.monodromy
             wrap = -sign if j == 0 else -1
             A[i * n:(i + 1) * n, j * n:(j + 1) * n] += wrap * np.eye(n)
         return A
 
     def orbit(self, points, period: float, p, runs=None) -> PeriodicOrbit:
         runs = self.runs(points, period, p) if runs is None else runs
-        M = np.eye(self.dim)
-        for run in runs:
-            M = run.monodromy @ M
+        segments = tuple(run.monodromy for run in runs)
+        product = self._close(monodromy_product(segments))
+        H = None if self.symmetry is None else product
+        M = product if H is None else H @ H
         return PeriodicOrbit(np.array(points, dtype=float), float(period), np.array(p, dtype=float), M,
-                             sorted_multipliers(M), tuple(run.monodromy for run in runs))
+                             sorted_multipliers(M), segments, H, self.symmetry)
 
     def initial_points(self, x0, period: float, p) -> np.ndarray:
         """Points at the segment starts, by integrating from ``x0``."""
         points = [np.asarray(x0, dtype=float)]
         for _ in range(self.segments - 1):
-            points.append(self.flow.run(points[-1], period / self.segments, p, rtol=self.rtol, atol=self.atol).x)
+            points.append(self.flow.run(points[-1], self.span(period), p, rtol=self.rtol, atol=self.atol).x)
         return np.array(points)
 
     def amplitude(self, points, period: float, p, runs, component: int) -> float:
@@ -154,6 +225,9 @@ class Shooting:
         integrating to its time and taking one Newton step on
         ``d x_c/dt = f_c = 0`` (the maximum of the local quadratic).
         """
+        if self.symmetry is not None and not np.allclose(np.abs(self.symmetry[component]), np.eye(self.dim)[component]):
+            raise ValueError(f"the symmetry mixes component {component} with others: the amplitude over the other half "
+                             "period is not that over the computed half")
         k = int(np.argmax([run.peak for run in runs]))
         run = runs[k]
         x = self.flow.run(points[k], run.peak_time, p, rtol=self.rtol, atol=self.atol).x
