@@ -2,7 +2,10 @@ title: "wheelset: bifurcations of a rolling wheelset"
 author: the wheelset developers
 copyright: "2026"
 only_build_toc_files: true
-exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, tests, benchmarks, .ci, "book/vendor", "book/_ext", "book/_static"]
+# Environments made inside the clone (.venv, venv, env; any site-packages) hold Markdown and notebooks of their own:
+# only_build_toc_files skips hidden folders when it excludes, so they are excluded here by name.
+exclude_patterns: [_build, "**.ipynb_checkpoints", README.md, tests, benchmarks, ".*", "**/.*", venv, env,
+                   "**/site-packages", "book/vendor", "book/_ext", "book/_static"]
 
 execute:
   execute_notebooks: force
