@@ -1,9 +1,9 @@
-"""The two stand-ins for Table 1: the reconstruction, kept as it was, and its calibration on three declared numbers."""
+"""The two stand-ins for Table 1: the reconstruction, kept as it was, and its calibration on three §5.1 numbers."""
 import numpy as np
 import pytest
 
 from wheelset import Parameters
-from wheelset.reproduction import calibration, numbers, registry
+from wheelset.reproduction import calibration, numbers, reconstruction, registry
 
 RECONSTRUCTION_SECTION51_KMH = {"LPC": (143.0485652611552, 135.37624235442667, 144.48975119717667),
                                 "PD": (143.57415567287728, 144.2052391845375)}
@@ -17,10 +17,13 @@ def test_the_reconstruction_keeps_its_section51_speeds():
         assert ours == pytest.approx(speeds, rel=1e-8)
 
 
-def test_the_calibration_inputs_are_declared_and_marked():
+def test_the_calibration_inputs_are_marked_as_inputs_and_nothing_else_is():
+    """The registry's §5 inputs are exactly the calibration's and the reconstruction's: a number fitted to cannot
+    be reported as a prediction, and a prediction is not marked as fitted."""
     entries = registry.load()
-    assert calibration.INPUTS == ("s51.lpc1.speed", "s51.lpc2.speed", "s51.pd1.speed")
-    assert all(entries[i].role == "calibration" for i in calibration.INPUTS)
+    section5_inputs = {i for i, n in entries.items() if n.section.startswith("5") and n.role == "calibration"}
+    hopf_inputs = {i for i, _, _ in reconstruction.HOPF_CONSTRAINTS if i.startswith("s5")}
+    assert section5_inputs == set(calibration.INPUTS) | hopf_inputs
     assert len(calibration.INPUTS) == len(calibration.DIRECTIONS)
 
 
@@ -49,4 +52,21 @@ def test_sensitivities_are_the_same_in_worker_processes():
     assert all(np.isclose(a.shift, b.shift, rtol=1e-12, atol=0) for a, b in zip(serial, forked))
     # Moving r0·b by one uncertainty moves r0·b by exactly that much (the linear response of the identity).
     (shift,) = [s.shift for s in serial if s.number_id == "r0_b" and s.direction == "r0_b"]
-    assert shift == pytest.approx(calibration.UNCERTAINTY["r0_b"], rel=1e-6)
+    assert shift == pytest.approx(calibration.uncertainties()["r0_b"], rel=1e-6)
+
+
+def test_the_scales_of_the_soft_directions_are_computed():
+    """q's from Table 2's misfit profile (the printed "q ± 0.0007" is a rise of one unit of the last digit), δ2's
+    from its printed digits; r0·b is not pinned by Table 2 at all (its misfit does not move with it)."""
+    from wheelset.reproduction import reconstruction
+
+    R = Parameters.reconstruction()
+    start = reconstruction.eq8_combinations(R.coefficients, R.r0 * R.b)
+    q0, below, above = reconstruction.q_uncertainty(start, rise=1.0)
+    assert 0.0149 < q0 < 0.0151 and 4e-4 < min(below, above) and max(below, above) < 1e-3
+    scales = calibration.uncertainties()
+    assert scales["delta2"] == pytest.approx(0.05e15) and 5e-5 < scales["q"] < 3e-4
+    q = calibration.coordinates_of(R).q
+    misfits = [np.abs(reconstruction.family_member(R.r0 * R.b + d, R, q=q).residual_last_digits[:8]).max()
+               for d in (-5e-4, 0.0, 5e-4)]
+    assert np.ptp(misfits) < 1e-6

@@ -90,3 +90,20 @@ def test_locate_hopf_errors():
     real_crossing = SymbolicVectorField([sp.Symbol("r") * x, -y], (x, y), (sp.Symbol("r"),))
     with pytest.raises(NotSimpleHopfError):
         locate_hopf(real_crossing, [0, 0], [0.0], 0, (-1.0, 0.7))
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_planar_formula_of_guckenheimer_and_holmes(seed):
+    """With quadratic terms (B ≠ 0) the general formula (½ on all three terms, Kuznetsov) gives Re c1 = 2a of
+    Guckenheimer & Holmes's closed form; eq.(20) as printed (½ on the C-term only) does not."""
+    from wheelset import printed
+    from wheelset.numerics import examples
+
+    rng = np.random.default_rng(seed)
+    field, a = examples.planar_hopf(1.7, rng.normal(size=7).round(2), rng.normal(size=7).round(2))
+    hopf = hopf_point_at(field, [0.0, 0.0], [0.0], 0)
+    assert hopf.lyapunov == pytest.approx(2 * a, rel=1e-10)
+    x0, p = np.zeros(2), np.zeros(1)
+    printed_c1 = printed.c1_eq20_as_printed(field.jacobian(x0, p), lambda u, v: field.B(x0, p, u, v),
+                                            lambda u, v, w: field.C(x0, p, u, v, w))
+    assert abs(printed_c1.real - 2 * a) > 1e-2 * abs(a)

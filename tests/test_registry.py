@@ -27,7 +27,7 @@ def test_tolerance_is_half_the_last_printed_digit():
 
 
 def test_every_checked_number_has_a_computation_and_vice_versa():
-    checked = {i for i, n in registry.load().items() if n.status in ("reproduced", "differs")}
+    checked = {i for i, n in registry.load().items() if n.status in registry.CHECKED}
     assert checked == set(reproduction.COMPUTATIONS)
 
 
@@ -40,9 +40,15 @@ def test_check_fails_on_contradiction():
         registry.check("table2.vb.A3", 239.0)
     with pytest.raises(RegistryMismatch, match="benchmark"):
         registry.check("s52.cpc.elapsed", 102.4)
-    with pytest.raises(RegistryMismatch, match="exceeds"):
-        registry.check("s52.fig7a.max_amplitude", 6.6)  # an upper bound: 6.6 mm > 6 mm
-    assert registry.check("s52.fig7a.max_amplitude", 2.0).within_tolerance
+    # A refuted claim (at most 6 mm) must stay refuted: a largest cycle within the bound contradicts the registry.
+    with pytest.raises(RegistryMismatch, match="no longer refuted"):
+        registry.check("s52.fig7a.max_amplitude", 5.9)
+    assert not registry.check("s52.fig7a.max_amplitude", 7.3).within_tolerance
+
+
+def test_every_number_is_in_exactly_one_report_category():
+    for number in registry.load().values():
+        assert sum(category.members(number) for category in registry.CATEGORIES) == 1, number.id
 
 
 def test_every_chapter_named_in_the_registry_exists():
@@ -51,7 +57,7 @@ def test_every_chapter_named_in_the_registry_exists():
 
 
 def test_every_chapter_with_checked_numbers_verifies_them():
-    chapters = {n.chapter for n in registry.load().values() if n.status in ("reproduced", "differs")}
+    chapters = {n.chapter for n in registry.load().values() if n.status in registry.CHECKED}
     for chapter in chapters:
         (notebook,) = BOOK.glob(f"*_{chapter}.ipynb")
         sources = "".join("".join(c["source"]) for c in json.loads(notebook.read_text())["cells"])

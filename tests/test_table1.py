@@ -65,3 +65,32 @@ def test_minimax_fit_is_bracketed_by_its_certificate():
     assert {4, 8} <= set(fit.binding)
     with pytest.raises(ValueError, match="margin"):
         table2_bound.minimax_fit(lam0, v, unit, margin=0.0)
+
+
+def test_the_family_is_not_pinned_in_r0b():
+    """Walked outward from the reconstruction with warm starts (steps halved where a member is not found), the
+    family meets Table 2's floor and the three Hopf values over at least r0·b ∈ [0.333, 0.353] m²: the paper's
+    numbers leave r0·b free far beyond the probe the sensitivities use."""
+    R = Parameters.reconstruction()
+    low, high = reconstruction.family_edges(R, step=2.5e-4, resolution=3e-5, limits=(0.333, 0.353))
+    assert low <= 0.333 + 1e-9 and high >= 0.353 - 1e-9
+
+
+def test_the_bound_formula_is_eq8():
+    """The certificate's v_b(x1, x2, p, q) is eq.(8) itself, for random coefficient sets."""
+    from wheelset import linear
+
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        a = np.exp(rng.uniform(np.log(10), np.log(3e4), 7))
+        r0_b = rng.uniform(0.3, 0.4)
+        a[3] = a[6] / r0_b  # a7/a4 = r0·b
+        for lam0 in (0.1, 0.5):
+            try:
+                exact = linear.bifurcation_speed(a, lam0)
+            except ValueError:
+                continue
+            combined = reconstruction.speed_from_combinations(reconstruction.eq8_combinations(a, r0_b), lam0)
+            assert combined == pytest.approx(exact, rel=1e-12)
+            misfit = table2_bound.misfits(reconstruction.eq8_combinations(a, r0_b), [lam0], [exact * 3.6], [1e-7])
+            assert abs(misfit[0]) < 1e-3

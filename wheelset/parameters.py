@@ -15,7 +15,7 @@ Table 1's values were lost from our copy of the paper (see the book's page
   Table 2 optimum and δ2 as printed; ``L = 1 m`` (only ``k1x·L²`` enters).
 * ``Parameters.calibrated()``: the same family, with the three directions
   those numbers leave soft (r0·b, q, δ2/δ1) fitted to the three §5.1 numbers
-  declared as inputs (LPC1, LPC2, PD1; ``reproduction.calibration``).
+  made its inputs (LPC1, LPC2, PD1; ``reproduction.calibration`` says how they were chosen).
 
 ``Parameters.paper()`` is the calibrated set: it reproduces everything the
 reconstruction does, three more numbers by construction, and it moves every
@@ -189,7 +189,7 @@ class Parameters:
     @classmethod
     def calibrated(cls) -> "Parameters":
         """The reconstruction with its three soft directions (r0·b, q of eq.(8), δ2/δ1) fitted to the
-        declared §5.1 inputs LPC1, LPC2 and PD1 (``reproduction.calibration``)."""
+        §5.1 inputs LPC1, LPC2 and PD1 (``reproduction.calibration``)."""
         return cls.stored(CALIBRATION_FILE)
 
     @classmethod

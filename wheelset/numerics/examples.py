@@ -6,6 +6,10 @@
 * ``exact_cusp``: the same rotation with g = β1 + β2ρ + (3/2)ρ² − ρ³, ω = 1 + k(ρ − ½): a curve of folds of
   cycles (g = g_ρ = 0) with a cusp at (β1, β2) = (1/8, −3/4), ρ = ½, T = 2π, CPC coefficient c = −1/k²
   (derived in ``tests/test_codim2.py``).
+* ``planar_hopf``: ẋ = rx − ωy + f(x, y), ẏ = ωx + ry + g(x, y) with quadratic and cubic f, g: the Hopf point
+  at r = 0 has, by Guckenheimer & Holmes's formula (their eq. 3.4.11, derived by hand, independently of the
+  general normal-form formula), a = [f_xxx + f_xyy + g_xxy + g_yyy]/16 + [f_xy(f_xx + f_yy) − g_xy(g_xx + g_yy)
+  − f_xx g_xx + f_yy g_yy]/(16ω), the coefficient of ṙ = a r³ in polar coordinates, and MATCONT's Re c1 = 2a.
 * ``half_twist``: around the unit circle of (x, y), a plane that turns by half a revolution per revolution,
   growing at ``rate`` with a cubic term ``c``: the multiplier −e^{2π·rate}; rate = μ gives a flip at μ = 0 whose
   map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c itself.
@@ -63,3 +67,23 @@ def exact_flip(c: float = 0.7) -> SymbolicVectorField:
     """``half_twist`` with rate μ: a flip of cycles at μ = 0, T = 2π."""
     mu = sp.Symbol("mu")
     return half_twist(mu, c, (mu,))
+
+
+MONOMIALS = (x ** 2, x * y, y ** 2, x ** 3, x ** 2 * y, x * y ** 2, y ** 3)
+"""The terms of f and g in ``planar_hopf``, in the order of their coefficients."""
+
+
+def planar_hopf(omega: float, f_coefficients, g_coefficients) -> tuple[SymbolicVectorField, float]:
+    """The planar system above and its a (so Re c1 = 2a in MATCONT's normalisation); parameter r."""
+    r = sp.Symbol("r")
+    f = sum(sp.nsimplify(c) * m for c, m in zip(f_coefficients, MONOMIALS))
+    g = sum(sp.nsimplify(c) * m for c, m in zip(g_coefficients, MONOMIALS))
+
+    def d(expression, *variables):
+        return float(sp.diff(expression, *variables).subs({x: 0, y: 0}))
+
+    a = ((d(f, x, x, x) + d(f, x, y, y) + d(g, x, x, y) + d(g, y, y, y)) / 16
+         + (d(f, x, y) * (d(f, x, x) + d(f, y, y)) - d(g, x, y) * (d(g, x, x) + d(g, y, y))
+            - d(f, x, x) * d(g, x, x) + d(f, y, y) * d(g, y, y)) / (16 * omega))
+    field = SymbolicVectorField([r * x - omega * y + f, omega * x + r * y + g], (x, y), (r,))
+    return field, a

@@ -1,4 +1,4 @@
-"""The last freedoms of Table 1, pinned openly: three soft directions fitted to three declared §5.1 numbers.
+"""The last freedoms of Table 1, pinned openly: three soft directions fitted to three §5.1 numbers.
 
 The reconstruction (``reconstruction.family_member``) fits ``(a1..a7, m)`` to
 Table 2 and the three Hopf values.  Three directions remain that those
@@ -11,15 +11,23 @@ numbers do not pin:
   δ1/m is fixed (by the Hopf coefficient of §5), so the soft direction is
   the ratio δ2/δ1.
 
-``INPUTS`` declares, before anything is computed, which numbers of the paper
-pin them: the speeds of LPC1, LPC2 and PD1 (§5.1).  Every other number of §5
-(PD2, the fold and flip coefficients, the codimension-2 points of §5.2, ...)
-is then a prediction.  ``calibrate`` solves the three equations by Newton's
-method with a finite-difference Jacobian, from a starting parameter set.
+``INPUTS`` names the numbers of the paper that pin them: the speeds of LPC1,
+LPC2 and PD1 (§5.1).  They were not chosen blind.  The uncalibrated
+reconstruction had already been compared with them (the project's history,
+2026-12-13: LPC1 and LPC2 within 3e-6 and 6e-5 relative, PD1 within 1.5e-6)
+before they were made the calibration's inputs (2026-12-14); PD2, then
+already known to be 3.6 km/h off, stayed a prediction.  Every number of §5
+other than the inputs (PD2, the fold and flip coefficients, the
+codimension-2 points of §5.2, ...) is a prediction of the calibrated set.
+``calibrate`` solves the three equations by Newton's method with a
+finite-difference Jacobian, from a starting parameter set; ``inputs``
+selects other numbers for the explorations of the book (e.g. LPC1, PD1 and
+PD2 together).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -29,18 +37,35 @@ from ..model import WheelsetModel
 from ..parameters import Parameters
 from . import registry
 from .numbers import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
-from .reconstruction import eq8_combinations, family_member
+from .reconstruction import eq8_combinations, family_member, q_uncertainty
 
 DIRECTIONS = ("r0_b", "q", "delta2")
 """The soft directions, in the order of ``Coordinates``."""
 
-UNCERTAINTY = {"r0_b": 5e-4, "q": 1.5e-4, "delta2": 0.05e15}
-"""How far each direction can move unseen by the paper's own numbers (absolute, in its unit): r0·b and q
-(1 %) by as much as raises Table 2's misfit by about 0.1 unit of its last digits above its floor of 0.9
-(``reconstruction.fit_table2``), δ2 by half a unit of its last printed digit."""
+R0B_PROBE = 5e-4
+"""The step in r0·b (m²) over which responses are measured.  Not an uncertainty: the paper's numbers do not pin
+r0·b at all (the family meets Table 2 and the Hopf values over a wide range of it, ``reconstruction.family_edges``)."""
+
+DELTA2_PRINTED = "1.6e15"
+"""δ2 as the paper prints it (N/m⁵); its uncertainty is half a unit of the last printed digit."""
+
+TABLE2_RISE = 0.1
+"""q's uncertainty: how far it moves before Table 2's largest misfit rises by this many units of the last digit."""
+
+
+@lru_cache(maxsize=1)
+def uncertainties() -> dict[str, float]:
+    """The scale of each soft direction (absolute, in its unit), computed: q from Table 2's misfit profile
+    (``reconstruction.q_uncertainty`` with ``TABLE2_RISE``, the larger side), δ2 from its printed digits, and for
+    r0·b the probe ``R0B_PROBE``."""
+    start = Parameters.reconstruction()
+    _, below, above = q_uncertainty(eq8_combinations(start.coefficients, start.r0 * start.b), TABLE2_RISE)
+    delta2 = registry.PaperNumber("δ2", "", "", "", DELTA2_PRINTED, "N/m⁵", "check", "reproduced", "").tolerance
+    return {"r0_b": R0B_PROBE, "q": max(below, above), "delta2": delta2}
 
 INPUTS = ("s51.lpc1.speed", "s51.lpc2.speed", "s51.pd1.speed")
-"""The §5.1 numbers declared as calibration inputs (one per soft direction), chosen before computing."""
+"""The §5.1 numbers the calibration is fitted to (one per soft direction); see the module docstring for how
+they were chosen."""
 
 
 @dataclass(frozen=True)
@@ -81,19 +106,29 @@ def section51(parameters: Parameters, stop_after: int | None = None, coefficient
     return branch.special
 
 
-def input_speeds(special) -> np.ndarray:
-    """LPC1, LPC2 and PD1 (km/h) of a list of special points; NaN where the route lacks one."""
-    folds = [s.speed_kmh for s in special if s.kind == "LPC"]
-    flips = [s.speed_kmh for s in special if s.kind == "PD"]
-    return np.array([folds[0] if folds else np.nan, folds[1] if len(folds) > 1 else np.nan,
-                     flips[0] if flips else np.nan])
+ROUTE_POSITIONS = {"s51.lpc1.speed": ("LPC", 0), "s51.lpc2.speed": ("LPC", 1), "s51.pd1.speed": ("PD", 0),
+                   "s51.pd2.speed": ("PD", 1)}
+"""Which special point of the §5.1 route each speed is: (kind, position among the points of that kind), in the
+paper's order along the branch."""
 
 
-def residuals(parameters: Parameters) -> np.ndarray:
-    """Ours − paper for ``INPUTS`` (km/h)."""
+def input_speeds(special, inputs=INPUTS) -> np.ndarray:
+    """The speeds (km/h) of ``inputs`` (``ROUTE_POSITIONS``) in a list of special points; NaN where the route lacks one."""
+    out = []
+    for number_id in inputs:
+        kind, k = ROUTE_POSITIONS[number_id]
+        speeds = [s.speed_kmh for s in special if s.kind == kind]
+        out.append(speeds[k] if len(speeds) > k else np.nan)
+    return np.array(out)
+
+
+def residuals(parameters: Parameters, inputs=INPUTS) -> np.ndarray:
+    """Ours − paper for ``inputs`` (km/h)."""
     numbers = registry.load()
-    paper = np.array([numbers[i].value for i in INPUTS])
-    return input_speeds(section51(parameters, stop_after=3)) - paper
+    paper = np.array([numbers[i].value for i in inputs])
+    # The branch can stop after the last input (the route's order is the paper's), with one point to spare.
+    last = max(list(ROUTE_POSITIONS).index(i) for i in inputs) + 1
+    return input_speeds(section51(parameters, stop_after=last + 1), inputs) - paper
 
 
 @dataclass(frozen=True)
@@ -110,13 +145,16 @@ STEPS = np.array([2e-6, 2e-5, 2e-5])
 """Relative finite-difference steps of the Jacobian (r0·b moves LPC2 by kilometres per hour per 0.1 %)."""
 
 
-def calibrate(start: Parameters, tolerance_kmh: float = 1e-6, max_iterations: int = 12) -> Calibration:
-    """Newton on the three coordinates until LPC1, LPC2 and PD1 agree with the paper to ``tolerance_kmh``."""
+def calibrate(start: Parameters, tolerance_kmh: float = 1e-6, max_iterations: int = 12, inputs=INPUTS) -> Calibration:
+    """Newton on the three coordinates until the three ``inputs`` (default LPC1, LPC2 and PD1) agree with the paper
+    to ``tolerance_kmh``."""
+    if len(inputs) != len(DIRECTIONS):
+        raise ValueError(f"inputs must name {len(DIRECTIONS)} speeds of §5.1 (one per soft direction), got {inputs!r}")
     theta = coordinates_of(start).vector()
     history = []
     for _ in range(max_iterations):
         current = member(Coordinates(*theta), start)
-        r = residuals(current)
+        r = residuals(current, inputs)
         history.append((Coordinates(*theta), r))
         if not np.all(np.isfinite(r)):
             raise RuntimeError(f"the §5.1 route lost a calibration point at {Coordinates(*theta)} (residuals {r})")
@@ -126,28 +164,28 @@ def calibrate(start: Parameters, tolerance_kmh: float = 1e-6, max_iterations: in
         for k in range(3):
             shifted = theta.copy()
             shifted[k] += STEPS[k] * theta[k]
-            J[:, k] = (residuals(member(Coordinates(*shifted), start)) - r) / (shifted[k] - theta[k])
+            J[:, k] = (residuals(member(Coordinates(*shifted), start), inputs) - r) / (shifted[k] - theta[k])
         theta = theta - np.linalg.solve(J, r)
     raise RuntimeError(f"the calibration did not converge in {max_iterations} iterations; history {history}")
 
 
 @dataclass(frozen=True)
 class Sensitivity:
-    """How far a number moves when one soft direction moves across its ``UNCERTAINTY``."""
+    """How far a number moves when one soft direction moves by its scale (``uncertainties``)."""
 
     number_id: str
     direction: str
     value: float
     """The number on the base parameter set."""
     shift: float
-    """The change per UNCERTAINTY of the direction (the number's unit, linear response, see ``PROBE``); NaN
+    """The change per scale of the direction (the number's unit, linear response, see ``PROBE``); NaN
     where the number ceases to exist on one side (the route of bifurcations changes)."""
 
 
 def perturbed(base: Parameters, direction: str, size: float) -> Parameters:
     """The family member with one soft direction moved by ``size`` times its uncertainty."""
     coordinates = coordinates_of(base).vector()
-    coordinates[DIRECTIONS.index(direction)] += size * UNCERTAINTY[direction]
+    coordinates[DIRECTIONS.index(direction)] += size * uncertainties()[direction]
     return member(Coordinates(*coordinates), base)
 
 

@@ -129,3 +129,47 @@ def cusp_location_by_mesh(k: int = 2, parameters="paper", meshes=(10, 20)) -> Co
     rows.append(("paper", numbers[f"s52.cpc{k}.speed"].printed, numbers[f"s52.cpc{k}.f11"].printed))
     return Comparison(Table((f"CPC{'₁₂'[k - 1]} located with b from", "v (km/h)", "f₁₁ (MN)"), rows,
                             numeric=(1, 2)), values)
+
+
+EXTERNAL_MATCONT_RUN = {
+    "source": "MATCONT 7p2 under Octave 7.3 (NCOL = 4, adaptive mesh), on a parameter set within 2e-7 of "
+              "Parameters.paper(); run outside this project and reported in its issue #15, not run by this book",
+    40: {"LPC1": (143.04812, 21.43375), "LPC2": (135.36798, -16.24819), "PD1": (143.574057, -0.678077),
+         "PD2": (144.156864, -1.272788), "LPC3": (144.45501, None)},
+    80: {"LPC1": (None, 21.43375), "LPC2": (None, -16.24825), "PD1": (None, -0.678943), "PD2": (None, -1.273789)},
+    30: {"PD1": (None, -0.65774), "PD2": (None, -1.25286)},
+    20: {"LPC1": (None, 21.43372)},
+    "20, maximum step 0.02": {"PD2": (144.177056, -1.53671)},
+    "20, not located": ("LPC2", "PD1", "PD2", "LPC3"),
+}
+"""An external run of MATCONT itself, cited as such: by mesh (NTST), each point's (speed km/h, coefficient as
+MATCONT prints it); None where the run did not report the value.  At 20 intervals LPC2, PD1, PD2 and LPC3 were
+detected but not located, and MATCONT dropped them from its output without a message."""
+
+
+def against_external_matcont(parameters="paper") -> Comparison:
+    """Our special points and our evaluation of MATCONT's formulas (``numbers``' meshes) beside the external run."""
+    model = paper_model("B27", None, parameters)
+    run = EXTERNAL_MATCONT_RUN
+    ours = {"LPC1": special_point("LPC", 1, parameters), "LPC2": special_point("LPC", 2, parameters),
+            "PD1": special_point("PD", 1, parameters), "PD2": special_point("PD", 2, parameters),
+            "LPC3": special_point("LPC", 3, parameters)}
+    rows, values = [], {}
+    for name, point in ours.items():
+        flip = name.startswith("PD")
+        for ntst in (40, 80):
+            speed, theirs = run[ntst].get(name, (None, None))
+            if speed is None and theirs is None:
+                continue
+            if theirs is None:
+                mine = None
+            elif flip:
+                mine = matcont.period_doubling(model.flow, point.orbit, Mesh(ntst, 4)).printed
+            else:
+                mine = point.coefficient
+            values[name, ntst] = dict(speed=(point.speed_kmh, speed), coefficient=(mine, theirs))
+            rows.append((name, ntst, f"{point.speed_kmh:.6f}", "" if speed is None else f"{speed:.6f}",
+                         "" if mine is None else f"{mine:.6g}", "" if theirs is None else f"{theirs:.6g}"))
+    table = Table(("point", "MATCONT's NTST", "ours: v (km/h)", "MATCONT: v (km/h)",
+                   "ours: coefficient as MATCONT prints it", "MATCONT: coefficient"), rows, numeric=(1, 2, 3, 4, 5))
+    return Comparison(table, values)

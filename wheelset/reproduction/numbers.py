@@ -214,8 +214,8 @@ SECTION5 = {
     # At a fold-flip the flip curve's −1 is joined by a +1; the detector puts it there (by construction).
     "s52.lppd.multipliers": lambda P: _nearest_multiplier(codim2_point("LPPD", 1, P), -1.0),
     "s52.fig7a.cycles": lambda P: len(cycles_at(**FIG7A, parameters=P)),
-    "s52.fig7a.max_amplitude": lambda P: 1e3 * max(c.amplitude for c in cycles_at(**FIG7A, parameters=P)
-                                                   if c.stable),
+    # The paper's claim is that the displacement stays below 6 mm: the largest cycle there says otherwise.
+    "s52.fig7a.max_amplitude": lambda P: 1e3 * max(c.amplitude for c in cycles_at(**FIG7A, parameters=P)),
     "s52.fig7b.f11": lambda P: flip_curve_f11_at(143.574, P),
 }
 """How each §5 number follows from a parameter set (used for the calibration table and its sensitivities)."""
@@ -240,16 +240,12 @@ def compute(number_id: str, parameters="paper") -> float:
 class Checks(list):
     """The results of ``verify``: a list of ``registry.CheckResult``, shown as a table."""
 
-    HEADERS = ("number", "where", "paper", "ours", "unit", "relative difference", "last digits", "role")
-    ROLES = {"check": "independent check", "calibration": "input (fitted to it)",
-             "construction": "true by construction"}
+    HEADERS = ("number", "where", "paper", "ours", "unit", "relative difference", "last digits", "category")
 
     def table(self) -> Table:
         rows = [(r.number.quantity, r.number.location, r.number.printed, f"{r.ours:.10g}",
                  "" if r.number.units == "1" else r.number.units, f"{r.relative_difference:+.1e}",
-                 registry.format_last_digits(r.in_last_digits),
-                 self.ROLES.get(r.number.role, r.number.role) + ("" if r.number.status == "reproduced" else
-                                                                 f"; {r.number.status}"))
+                 registry.format_last_digits(r.in_last_digits), registry.category_of(r.number).title)
                 for r in self]
         return Table(self.HEADERS, rows, numeric=(2, 3, 5, 6), css_class="wheelset-table checks")
 
@@ -281,7 +277,7 @@ def report_rows():
 def chapter_ids(chapter: str) -> list[str]:
     """The registry ids a chapter checks (status reproduced or differs)."""
     return [i for i, n in registry.load().items()
-            if n.chapter == chapter and n.status in ("reproduced", "differs")]
+            if n.chapter == chapter and n.status in registry.CHECKED]
 
 
 def verify_chapter(chapter: str) -> Checks:

@@ -58,23 +58,85 @@ class Table2Fit:
     """(fitted − printed) in units of each row's last printed digit."""
 
 
-def fit_table2(lam0, speeds_kmh, last_digit, start) -> Table2Fit:
-    """Best four combinations for Table 2, each row weighted by its last printed digit.
+def fit_table2(lam0, speeds_kmh, last_digit, start, q: float | None = None) -> Table2Fit:
+    """Best four combinations for Table 2, each row weighted by its last printed digit (least squares).
 
     ``start`` is an initial ``(x1, x2, p, q)``, e.g. ``eq8_combinations`` of
-    ``Parameters.paper()``; the fit is local (p has two sign branches).
+    ``Parameters.paper()``; the fit is local (p has two sign branches).  With
+    ``q`` given, only (x1, x2, p) are fitted, q held there (a profile of the misfit).
     """
     lam0, speeds, unit = (np.asarray(x, dtype=float) for x in (lam0, speeds_kmh, last_digit))
+    start = np.asarray(start, dtype=float)
+    free = slice(0, 4) if q is None else slice(0, 3)
+
+    def combinations(theta):
+        return theta if q is None else np.append(theta, q)
 
     def residual(theta):
-        return (speed_from_combinations(theta, lam0) * KMH_PER_MS - speeds) / unit
+        return (speed_from_combinations(combinations(theta), lam0) * KMH_PER_MS - speeds) / unit
 
-    start = np.asarray(start, dtype=float)
-    result = least_squares(residual, start, x_scale=np.abs(start), xtol=1e-14, ftol=1e-14, gtol=1e-14,
+    result = least_squares(residual, start[free], x_scale=np.abs(start[free]), xtol=1e-14, ftol=1e-14, gtol=1e-14,
                            max_nfev=20000)
     if not result.success:
         raise RuntimeError(f"the Table 2 fit did not converge: {result.message}")
-    return Table2Fit(result.x, speed_from_combinations(result.x, lam0) * KMH_PER_MS, result.fun)
+    theta = combinations(result.x)
+    return Table2Fit(theta, speed_from_combinations(theta, lam0) * KMH_PER_MS, result.fun)
+
+
+def table2_rows():
+    """λ(0) (from the printed formulas), the printed speeds (km/h) and their last printed digits, row by row."""
+    numbers = registry.load()
+    lam0 = [float(c(0.0)) for _, c in TABLE2_ROWS]
+    speeds = [numbers[i].value for i, _ in TABLE2_ROWS]
+    digits = [2 * numbers[i].tolerance for i, _ in TABLE2_ROWS]
+    return np.array(lam0), np.array(speeds), np.array(digits)
+
+
+def q_uncertainty(start, rise: float = 0.1) -> tuple[float, float, float]:
+    """How far q of eq.(R1) can move before Table 2's largest misfit rises by ``rise`` units of the last printed digit.
+
+    The misfit is that of the least-squares fit of (x1, x2, p) with q held (``fit_table2``), from ``start``'s
+    combinations.  Returns ``(q at the best fit, Δq below, Δq above)``, each found by Brent's method.
+    """
+    from scipy.optimize import brentq
+
+    lam0, speeds, digits = table2_rows()
+    best = fit_table2(lam0, speeds, digits, start)
+    floor = float(np.abs(best.residual_last_digits).max())
+    q0 = float(best.combinations[3])
+
+    def excess(q):
+        return float(np.abs(fit_table2(lam0, speeds, digits, best.combinations, q=q).residual_last_digits).max()) \
+            - floor - rise
+
+    edges = []
+    for sign in (-1.0, 1.0):
+        far = q0
+        while excess(far) < 0:
+            far += sign * 0.01 * q0
+        edges.append(abs(brentq(excess, q0, far, xtol=1e-9 * q0) - q0))
+    return q0, edges[0], edges[1]
+
+
+def family_edges(start: Parameters, step: float = 2.5e-4, resolution: float = 3e-5, max_nfev: int = 400,
+                 limits=(0.0, np.inf)):
+    """How far in r0·b (m²) the family of ``start``'s branch reaches Table 2's floor and the three Hopf values
+    (``fits``): walked outward from ``start`` with warm starts, each step halved where no member is found, until
+    the step falls below ``resolution`` or the walk reaches ``limits``.  Returns ``(lowest, highest)`` r0·b
+    reached: the family exists at least over that range (a search, so its ends are bounds, not edges)."""
+    reached = []
+    for direction, limit in ((-1.0, limits[0]), (1.0, limits[1])):
+        here, member, h = start.r0 * start.b, start, step
+        while h >= resolution and direction * (limit - here) > 0:
+            target = here + direction * min(h, abs(limit - here))
+            try:
+                found = family_member(target, member, max_nfev=max_nfev)
+            except RuntimeError:
+                h /= 2
+                continue
+            here, member = target, found.parameters(b=start.b, L=start.L)
+        reached.append(here)
+    return tuple(reached)
 
 
 def family_parameters(b: float = 0.7465, L: float = 1.0) -> dict[float, Parameters]:
@@ -98,9 +160,11 @@ HOPF_CONSTRAINTS = (("s42.lyapunov.A1", type_a(TYPE_A_WIDTHS[0]), False),
 """The three Hopf coefficients: registry id, conicity, whether F_T (δ1/m) enters (eq.26)."""
 
 
-CONVENTIONS = ("matcont", "kuznetsov", "kmh")
+CONVENTIONS = ("matcont", "kuznetsov", "kmh", "eq25-printed")
 """How the paper's numbers might have been computed: MATCONT's Re c1 with v in m/s inside the model; Kuznetsov's
-l1 = Re c1/ω with v in m/s; MATCONT's Re c1 with v in km/h inside the model (the a_k then absorb the unit)."""
+l1 = Re c1/ω with v in m/s; MATCONT's Re c1 with v in km/h inside the model (the a_k then absorb the unit); and
+eq.(25) as printed, with 1/k̄ where the normalisation ⟨p, q⟩ = 1 needs 1/k: Re(c1·k/k̄), k = ⟨p0, q0⟩ with the
+q0, p0 of eqs.(15)–(16) (0.25 % from MATCONT's value at λ_A1)."""
 
 
 def _check_convention(convention: str) -> str:
@@ -113,10 +177,18 @@ def hopf_coefficient(a, m: float, conicity, lateral_force: bool, convention: str
     """The Hopf coefficient at the Hopf point of eq.(3) or (26), from the closed-form A, B, C of §3, in the
     ``convention`` (``CONVENTIONS``)."""
     lam0, lam1, lam2 = (float(conicity.derivative(0.0, order)) for order in (0, 1, 2))
-    A = linear.jacobian_at_origin(a, lam0, linear.bifurcation_speed(a, lam0))
+    speed = linear.bifurcation_speed(a, lam0)
+    A = linear.jacobian_at_origin(a, lam0, speed)
     C = linear.cubic_form(a, lam2, DELTA1 / m if lateral_force else 0.0)
     result = first_lyapunov_coefficient(A, linear.quadratic_form(a, lam1), C)
-    return result.lyapunov_kuznetsov if _check_convention(convention) == "kuznetsov" else result.lyapunov
+    convention = _check_convention(convention)
+    if convention == "kuznetsov":
+        return result.lyapunov_kuznetsov
+    if convention == "eq25-printed":
+        q0, p0 = linear.hopf_eigenvectors(a, lam0, speed, result.omega)
+        k = np.vdot(p0, q0)
+        return float((result.c1 * k / np.conj(k)).real)
+    return result.lyapunov
 
 
 def constraint_residuals(a, m: float, convention: str = "matcont") -> np.ndarray:
@@ -240,6 +312,11 @@ class SearchResult:
     """A plausible Table 1 among the solutions, if any."""
     best_residual: float
     """The smallest largest residual of the two §4.2 Hopf values over the starts (last printed digits)."""
+
+    @property
+    def negative_mass(self) -> int:
+        """How many solutions meet the §5 value only with m ≤ 0 (the F_T term of c1 then has the wrong sign)."""
+        return sum(m <= 0 for _, _, m in self.solutions)
 
 
 B4_READING = (HOPF_CONSTRAINTS[0], ("s42.lyapunov.B", type_b(TYPE_B_AMPLITUDES[-1]), False), HOPF_CONSTRAINTS[2])

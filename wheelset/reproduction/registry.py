@@ -10,8 +10,11 @@ reconstruction) and its *status* (reproduced, differs, pending, ...).
 
 * ``reproduced``: ``|ours − paper| ≤ tolerance``;
 * ``differs``: ``|ours − paper| > tolerance`` (else the registry is stale and
-  should say reproduced) and the relative difference is at most ``bound``,
-  the size the linked explanation accounts for.
+  should say reproduced) and the relative difference is at most ``bound``, a
+  regression bound twice the difference reached (1.25 times above 10 %), so
+  that any change of our value is seen;
+* ``refuted``: a claim (``basis = "claim"``) that ``ours`` contradicts by more
+  than the tolerance.
 """
 from __future__ import annotations
 
@@ -27,21 +30,26 @@ so it agrees by construction; construction: true by how it is computed (e.g. a d
 at −1), so it cannot fail; reference: a MATCONT timing; unavailable: needs unpublished data."""
 COMPARISONS = ("equal", "at_most")
 """equal: |ours − paper| within half a unit of the last printed digit; at_most: the paper states an upper bound."""
-STATUSES = ("reproduced", "differs", "pending", "unavailable", "benchmark")
+STATUSES = ("reproduced", "differs", "refuted", "pending", "unavailable", "benchmark")
+CHECKED = ("reproduced", "differs", "refuted")
+"""Statuses whose numbers are computed and checked each time the book is built."""
+BASES = ("dynamics", "arithmetic", "claim", "construction", "timing", "data")
+"""What a number is (the registry file's header says each): the report's categories are built on it."""
 
 EXPLANATIONS = {
     "raw-data": ("The measured conicity data behind the fits are not published.", "errata", "errata-raw-data"),
     "b4-label": ("§4.2 pairs λ_B4 with the speed Table 2 gives to λ_B1; we compute λ_B1.", "errata", "errata-b4-label"),
     "lambda0-digits": ("The printed λ(0) differ from the printed formulas in the 10th decimal.", "errata",
                        "errata-lambda0-digits"),
-    "table2-digits": ("No parameter set fits all of Table 2 to its last digit (a minimax certificate).",
+    "table2-digits": ("No parameter set fits all of Table 2 to its last digit (a numerically certified minimax bound).",
                       "recovering_table1", "table1-last-digits"),
-    "matcont-mesh": ("MATCONT's collocation on a coarse mesh moves an LPC coefficient by this much (0.4 % at LPC2 "
-                     "with 20 mesh intervals); on a fine mesh its formula gives ours to 1e-6.", "05_cycles",
+    "matcont-mesh": ("Not explained. A coarse MATCONT mesh was a hypothesis (MATCONT's nf_LPC formula on a fixed "
+                     "mesh of 20 intervals moves b by 0.4 %), but MATCONT 7p2's own run (external) gives our b to "
+                     "5e-6 at 40 and 80 intervals, and does not locate LPC2 at 20.", "05_cycles",
                      "cycles-coefficients"),
-    "pd-normalisation": ("MATCONT prints 2(ŵ·v)²·c, with ŵ its discrete adjoint scaled by its 1-norm in the model's "
-                         "coordinates; its formula on our flips gives −0.68 and −1.27 against −1.53 and −2.79: "
-                         "same sign, about the same ratio, a factor 2.2 apart that we cannot explain.", "05_cycles",
+    "pd-normalisation": ("MATCONT's nf_PD multiplies by the pairing ⟨ŵ, v⟩ of an adjoint scaled by its 1-norm "
+                         "(source cited); on our flips that gives −0.679 and −1.273, as MATCONT 7p2's own run does "
+                         "(external): the paper's −1.53 and −2.79 are 2.2 times that, unexplained.", "05_cycles",
                          "cycles-coefficients"),
     "s51-pd2": ("The pair PD1/PD2 lives in a sliver of the reconstruction (a tenth of the range the paper's numbers "
                 "allow r0·b or δ2 makes it vanish); ours comes at 144.16 km/h, before a third fold the paper does "
@@ -57,6 +65,8 @@ EXPLANATIONS = {
                   "codim2-cpc-coefficient"),
     "fig7a-fourth": ("A fourth cycle (unstable, 7.3 mm) lies beyond a third fold LPC3 that the paper does not "
                      "report.", "05b_codim2", "codim2-fig7"),
+    "fig7a-refuted": ("The largest cycle there is unstable (7.3 mm), and a release from rest at 5 mm grows past "
+                      "8 mm: the displacement is not bounded by 6 mm.", "05b_codim2", "codim2-fig7"),
 }
 """Explanation key -> (one-line reason, book page, label of the section that proves it)."""
 
@@ -76,6 +86,7 @@ class PaperNumber:
     role: str
     status: str
     chapter: str
+    basis: str = "dynamics"
     explanation: str | None = None
     bound: float | None = None
     pending_on: str | None = None
@@ -98,6 +109,10 @@ class PaperNumber:
             raise ValueError(f"{self.id}: unknown role {self.role!r}")
         if self.status not in STATUSES:
             raise ValueError(f"{self.id}: unknown status {self.status!r}")
+        if self.basis not in BASES:
+            raise ValueError(f"{self.id}: unknown basis {self.basis!r}")
+        if self.status == "refuted" and (self.basis != "claim" or self.explanation not in EXPLANATIONS):
+            raise ValueError(f"{self.id}: only a claim is refuted, and it needs a known explanation")
         if self.status == "differs" and (self.explanation not in EXPLANATIONS or self.bound is None):
             raise ValueError(f"{self.id}: a 'differs' entry needs a known explanation and a bound")
         if self.explanation is not None and self.explanation not in EXPLANATIONS:
@@ -167,6 +182,8 @@ def check(number_id: str, ours: float) -> CheckResult:
         raise RegistryMismatch(
             f"{number_id}: paper {number.printed}, ours {result.ours:.12g}, difference {result.difference:.3g} "
             f"exceeds the printed-digit tolerance {number.tolerance:.1g}")
+    if number.status == "refuted" and result.within_tolerance:
+        raise RegistryMismatch(f"{number_id}: the claim now holds (ours {result.ours:.6g}); it is no longer refuted")
     if number.status == "differs":
         if result.within_tolerance:
             raise RegistryMismatch(f"{number_id}: now within tolerance; mark it reproduced in the registry")
@@ -177,3 +194,55 @@ def check(number_id: str, ours: float) -> CheckResult:
     if number.status in ("pending", "unavailable", "benchmark"):
         raise RegistryMismatch(f"{number_id}: status is {number.status}; update the registry before checking it")
     return result
+
+
+@dataclass(frozen=True)
+class Category:
+    """A group of the reproduction report, with the rule that decides membership."""
+
+    title: str
+    rule: str
+    members: object
+    """PaperNumber → bool."""
+
+
+CATEGORIES = (
+    Category("Dynamical predictions reproduced to their printed digits",
+             "computed from the model's dynamics (a speed, coefficient, amplitude or period of a Hopf point, a cycle "
+             "or a codimension-2 point, or a count of cycles), not an input of Table 1, and within half a unit of "
+             "the paper's last printed digit",
+             lambda n: n.basis == "dynamics" and n.role == "check" and n.status == "reproduced"),
+    Category("Dynamical predictions that differ",
+             "computed from the model's dynamics, not an input, and outside half a unit of the last printed digit; "
+             "each links its reason, and the registry bounds it a few times the difference reached",
+             lambda n: n.basis == "dynamics" and n.role == "check" and n.status == "differs"),
+    Category("Claims refuted",
+             "a statement of the paper that the book's computation contradicts; the evidence is linked",
+             lambda n: n.status == "refuted"),
+    Category("Arithmetic on printed numbers",
+             "follows from other numbers the paper prints by arithmetic alone, without the model (e.g. λ(0) as the "
+             "sum of a conicity's amplitudes at y = 0)",
+             lambda n: n.basis == "arithmetic"),
+    Category("Inputs of the stand-in for Table 1",
+             "used to fit (the reconstruction) or calibrate the stand-in for the lost Table 1, so they agree by "
+             "construction, to the floor of the fit",
+             lambda n: n.role == "calibration"),
+    Category("True by construction",
+             "placed by the computation itself (a detector puts the multiplier at ±1): it cannot fail",
+             lambda n: n.role == "construction"),
+    Category("MATCONT's timings",
+             "elapsed times of MATCONT on unknown 2022 hardware: compared, as indications across machines, on the "
+             "Performance page",
+             lambda n: n.status == "benchmark"),
+    Category("Not reproducible",
+             "statistics of measured data the paper does not publish",
+             lambda n: n.status == "unavailable"),
+    Category("Pending", "not yet computed, with what it waits for", lambda n: n.status == "pending"),
+)
+"""The report's categories, in order; every registry number belongs to exactly one (a test checks it)."""
+
+
+def category_of(number: PaperNumber) -> Category:
+    """The one category of ``CATEGORIES`` that ``number`` belongs to."""
+    (found,) = [c for c in CATEGORIES if c.members(number)]
+    return found

@@ -23,37 +23,32 @@ def parameters_table(*sets, names=None) -> Table:
     return Table(("quantity", "unit", *names), rows, numeric=tuple(range(2, 2 + len(sets))))
 
 
-STATUS_SYMBOL = {"reproduced": ("✔", "#1a7f37"), "differs": ("≠", "#bc4c00"), "pending": ("…", "#6e7781"),
-                 "unavailable": ("—", "#6e7781"), "benchmark": ("◷", "#6e7781")}
-
-GROUPS = (("reproduced", "check"), ("differs", "check"), ("reproduced", "calibration"),
-          ("reproduced", "construction"), ("differs", "calibration"), ("benchmark", "reference"),
-          ("unavailable", "unavailable"), ("pending", "check"))
-GROUP_TITLES = {("reproduced", "check"): "Reproduced independently",
-                ("differs", "check"): "Differs (each with its reason)",
-                ("reproduced", "calibration"): "Inputs of the reconstruction or its calibration (agree by construction)",
-                ("reproduced", "construction"): "True by construction of the computation",
-                ("differs", "calibration"): "Inputs that cannot be met to their last digit",
-                ("benchmark", "reference"): "MATCONT's timings (see Performance)",
-                ("unavailable", "unavailable"): "Not reproducible: the paper's data are not published",
-                ("pending", "check"): "Pending"}
+STATUS_SYMBOL = {"reproduced": ("✔", "#1a7f37"), "differs": ("≠", "#bc4c00"), "refuted": ("✘", "#cf222e"),
+                 "pending": ("…", "#6e7781"), "unavailable": ("—", "#6e7781"), "benchmark": ("◷", "#6e7781")}
 
 
-def status_counts() -> dict[tuple[str, str], int]:
-    """How many registry numbers fall in each (status, role) group."""
-    counts: dict[tuple[str, str], int] = {}
-    for number in registry.load().values():
-        key = (number.status, number.role)
-        counts[key] = counts.get(key, 0) + 1
-    return counts
+def grouped() -> list[tuple[registry.Category, list[registry.PaperNumber]]]:
+    """The registry's numbers by report category (``registry.CATEGORIES``), in the categories' order."""
+    numbers = list(registry.load().values())
+    return [(category, [n for n in numbers if registry.category_of(n) is category]) for category in registry.CATEGORIES]
+
+
+def headline() -> str:
+    """The report's first sentence: how many dynamical numbers were reproduced to their printed digits, not inputs."""
+    groups = dict((c.title, members) for c, members in grouped())
+    reproduced = groups[registry.CATEGORIES[0].title]
+    predictions = reproduced + groups[registry.CATEGORIES[1].title]
+    named = "; ".join(n.quantity for n in reproduced)
+    return (f"Of the {len(predictions)} dynamical numbers the paper prints that were not inputs of the stand-in for "
+            f"Table 1, {len(reproduced)} {'is' if len(reproduced) == 1 else 'are'} reproduced to the printed digits"
+            + (f": {named}." if reproduced else "."))
 
 
 def summary() -> Table:
-    """The counts of the reproduction report's groups."""
-    counts = status_counts()
-    rows = [(Raw(f'<span style="color:{STATUS_SYMBOL[s][1]}">{STATUS_SYMBOL[s][0]}</span>'), GROUP_TITLES[(s, r)],
-             counts[(s, r)]) for s, r in GROUPS if counts.get((s, r))]
-    return Table(("", "group", "numbers"), rows + [("", "all numbers the paper prints", sum(counts.values()))],
+    """Every report category with its membership rule and its count."""
+    rows = [(c.title, c.rule, len(members)) for c, members in grouped() if members]
+    total = sum(count for _, _, count in rows)
+    return Table(("category", "who belongs", "numbers"), rows + [("all numbers the paper prints", "", total)],
                  numeric=(2,), css_class="wheelset-table summary")
 
 
@@ -62,18 +57,14 @@ def _short(value: float) -> str:
 
 
 def reproduction_report() -> list[tuple[str, Table]]:
-    """The whole registry, grouped by status and role, status first: [(group title, table), ...]."""
+    """The whole registry, by category and then section: [(title, table), ...]."""
+    computed = {n.id: (ours, result) for n, ours, result in report_rows()}
     out = []
-    rows = report_rows()
-    for status, role in GROUPS:
-        group = [(n, ours, r) for n, ours, r in rows if (n.status, n.role) == (status, role)]
-        if not group:
-            continue
-        for section in sorted({n.section for n, _, _ in group}):
+    for category, members in grouped():
+        for section in sorted({n.section for n in members}):
             table_rows = []
-            for number, ours, result in group:
-                if number.section != section:
-                    continue
+            for number in (n for n in members if n.section == section):
+                ours, result = computed[number.id]
                 symbol, colour = STATUS_SYMBOL[number.status]
                 mark = f'<span style="color:{colour}">{symbol}</span>'
                 if number.explanation:
@@ -85,7 +76,7 @@ def reproduction_report() -> list[tuple[str, Table]]:
                                    "" if ours is None else _short(ours),
                                    "" if result is None else registry.format_last_digits(result.in_last_digits),
                                    "" if number.units == "1" else number.units))
-            out.append((f"{GROUP_TITLES[(status, role)]} — §{section}",
+            out.append((f"{category.title} — §{section}",
                         Table(("status", "quantity", "where", "paper", "ours", "Δ (last digits)", "unit"),
                               table_rows, numeric=(3, 4, 5), css_class="wheelset-table report")))
     return out

@@ -1,4 +1,4 @@
-"""No Table 1 fits all of Table 2 to its last printed digit: a certificate by linear programming over eq.(8).
+"""No Table 1 fits all of Table 2 to its last printed digit: a numerical certificate by linear programming over eq.(8).
 
 Eq.(8) depends on the parameters only through ``(x1, x2, p, q)``
 (``reconstruction.eq8_combinations``): v_b² = (x1 + x2·l)/d(l), d(l) = l − (p + q·l)².
@@ -15,9 +15,14 @@ an interval; there the chord of s² lies above s² and its tangents below, so
 hold at every point of the box that meets ``t``: a *relaxation* that is
 linear in ``(x1, x2, p, q)``.  If its linear program is infeasible, no point
 of the box meets ``t``.  Branch and bound over ``(p, q)``, from the whole
-region where every d_i > 0, either prunes every box (a proof that no
-parameter set meets Table 2 to within ``t`` units, whatever Table 1 was) or
-stops at a box too small to split, reporting its best point.
+region where every d_i > 0, either prunes every box or stops at a box too
+small to split, reporting its best point.
+
+What "proved" means here: every box was pruned because HiGHS (the solver of
+scipy's ``linprog``) reported its relaxation infeasible, a floating-point status, and
+the boxes' bounds use √l_i in floating point.  So a proof is *numerically
+certified*, not verified in exact arithmetic (a Farkas certificate checked in
+rational arithmetic would be); the book says "numerically certified".
 """
 from __future__ import annotations
 
@@ -25,7 +30,7 @@ import heapq
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linprog
+import highspy
 
 from ..units import KMH_PER_MS
 
@@ -56,6 +61,38 @@ def misfits(combinations, lam0, speeds_kmh, last_digits) -> np.ndarray:
     return np.nan_to_num((speeds - np.asarray(speeds_kmh, float)) / np.asarray(last_digits, float), nan=np.inf)
 
 
+OPTIMAL, INFEASIBLE, UNDECIDED = "optimal", "infeasible", "undecided"
+
+
+def linear_program(cost, A_ub, b_ub, lower, upper) -> tuple[str, np.ndarray | None]:
+    """min costᵀx subject to A_ub x ≤ b_ub and lower ≤ x ≤ upper, by HiGHS (``highspy``, the solver behind
+    scipy's ``linprog``, called directly: the branch and bound solves tens of thousands of these, and scipy's
+    wrapper costs five times the solve).  Returns (``OPTIMAL``, x), (``INFEASIBLE``, None) or (``UNDECIDED``, None)."""
+    A_ub = np.asarray(A_ub, dtype=float)
+    rows, columns = A_ub.shape
+    lp = highspy.HighsLp()
+    lp.num_col_, lp.num_row_ = columns, rows
+    lp.col_cost_ = np.asarray(cost, dtype=float)
+    lp.col_lower_ = np.where(np.isfinite(lower), lower, -highspy.kHighsInf).astype(float)
+    lp.col_upper_ = np.where(np.isfinite(upper), upper, highspy.kHighsInf).astype(float)
+    lp.row_lower_ = np.full(rows, -highspy.kHighsInf)
+    lp.row_upper_ = np.asarray(b_ub, dtype=float)
+    lp.a_matrix_.format_ = highspy.MatrixFormat.kRowwise
+    lp.a_matrix_.start_ = np.arange(0, rows * columns + 1, columns)
+    lp.a_matrix_.index_ = np.tile(np.arange(columns), rows)
+    lp.a_matrix_.value_ = A_ub.ravel()
+    solver = highspy.Highs()
+    solver.setOptionValue("output_flag", False)
+    solver.passModel(lp)
+    solver.run()
+    status = solver.getModelStatus()
+    if status == highspy.HighsModelStatus.kOptimal:
+        return OPTIMAL, np.array(solver.getSolution().col_value)
+    if status == highspy.HighsModelStatus.kInfeasible:
+        return INFEASIBLE, None
+    return UNDECIDED, None
+
+
 def _region(lam0) -> np.ndarray:
     """The bounding box [[p_lo, p_hi], [q_lo, q_hi]] of the (convex) set where every |p + q·l_i| < √l_i."""
     A = np.vstack([np.column_stack([np.ones_like(lam0), lam0]), -np.column_stack([np.ones_like(lam0), lam0])])
@@ -64,8 +101,9 @@ def _region(lam0) -> np.ndarray:
     for k in (0, 1):
         c = np.zeros(2)
         c[k] = 1.0
-        lo = linprog(c, A_ub=A, b_ub=b, bounds=[(None, None)] * 2, method="highs").fun
-        hi = -linprog(-c, A_ub=A, b_ub=b, bounds=[(None, None)] * 2, method="highs").fun
+        free = np.full(2, np.inf)
+        lo = linear_program(c, A, b, -free, free)[1][k]
+        hi = linear_program(-c, A, b, -free, free)[1][k]
         box.append((lo, hi))
     return np.array(box)
 
@@ -103,14 +141,13 @@ def _relaxation(box, lam0, V, u, t):
     A, b = np.array(rows), np.array(rhs)
     scale = np.maximum(np.abs(A).max(axis=1), np.abs(b))
     scale[scale == 0] = 1.0
-    result = linprog(np.zeros(4), A_ub=A / scale[:, None], b_ub=b / scale,
-                     bounds=[(None, None), (None, None), (-1, 1), (-1, 1)], method="highs")
-    if result.status == 2:
+    status, y = linear_program(np.zeros(4), A / scale[:, None], b / scale, np.array([-np.inf, -np.inf, -1, -1]),
+                               np.array([np.inf, np.inf, 1, 1]))
+    if status == INFEASIBLE:
         return False, None
-    if result.status != 0:
-        # Undecided (HiGHS reports numerical trouble on some thin boxes): never prune it, split it further.
+    if status == UNDECIDED:
+        # HiGHS reports numerical trouble on some thin boxes: never prune one, split it further.
         return True, np.array([X[0], X[1], P, Q])
-    y = result.x
     return True, np.array([X[0] + width * y[0], X[1] + width * y[1], P + hp * y[2], Q + hq * y[3]])
 
 
@@ -128,17 +165,22 @@ def best_at(p: float, q: float, lam0, V, u):
                       np.column_stack([-scale * np.ones_like(lam0), -scale * lam0, -width])])
     rhs = np.concatenate([residual, -residual])
     norm = np.abs(rows).max(axis=1)
-    result = linprog([0, 0, 1], A_ub=rows / norm[:, None], b_ub=rhs / norm,
-                     bounds=[(None, None), (None, None), (0, None)], method="highs")
-    if result.status != 0:
+    status, y = linear_program([0, 0, 1], rows / norm[:, None], rhs / norm, np.array([-np.inf, -np.inf, 0]),
+                               np.full(3, np.inf))
+    if status != OPTIMAL:
         return None
-    return np.array([X[0] + scale * result.x[0], X[1] + scale * result.x[1], p, q])
+    return np.array([X[0] + scale * y[0], X[1] + scale * y[1], p, q])
 
 
 def certify(lam0, speeds_kmh, last_digits, threshold: float = 0.5, max_boxes: int = 200_000,
-            min_width: float = 1e-12) -> Certificate:
-    """Prove (or fail to prove) that no (x1, x2, p, q) meets every row of Table 2 to within ``threshold``
-    units of its last printed digit.  ``last_digits`` are the units u_i of the last printed digits (km/h)."""
+            min_width: float = 1e-12, witness: bool = True) -> Certificate:
+    """Certify (or fail to certify) that no (x1, x2, p, q) meets every row of Table 2 to within ``threshold``
+    units of its last printed digit.  ``last_digits`` are the units u_i of the last printed digits (km/h).
+
+    With ``witness`` (the default) each box that cannot be pruned is also searched for a point that meets the
+    threshold, which ends the search early where one exists; without, only the pruning runs (fewer linear
+    programs), for a threshold already known to lie below the optimum.
+    """
     lam0 = np.asarray(lam0, float)
     V = np.asarray(speeds_kmh, float) / KMH_PER_MS
     u = np.asarray(last_digits, float) / KMH_PER_MS
@@ -159,7 +201,7 @@ def certify(lam0, speeds_kmh, last_digits, threshold: float = 0.5, max_boxes: in
         feasible, point = _relaxation(box, lam0, V, u, threshold)
         if not feasible:
             continue
-        candidate = best_at(point[2], point[3], lam0, V, u)
+        candidate = best_at(point[2], point[3], lam0, V, u) if witness else None
         misfit = np.abs(misfits(candidate, lam0, speeds_kmh, last_digits)).max() if candidate is not None else np.inf
         point = candidate if candidate is not None else point
         if np.isfinite(misfit) and misfit < best_misfit:
@@ -177,7 +219,9 @@ def certify(lam0, speeds_kmh, last_digits, threshold: float = 0.5, max_boxes: in
             child = box.copy()
             child[k] = half
             tick += 1
-            heapq.heappush(queue, (float(misfit) if np.isfinite(misfit) else np.inf, tick, child))
+            # Promising boxes first when searching for a witness; otherwise the largest first.
+            priority = float(misfit) if witness and np.isfinite(misfit) else -float(np.prod(widths))
+            heapq.heappush(queue, (priority, tick, child))
     return _result(True, threshold, count, best, best_misfit, lam0, speeds_kmh, last_digits,
                    f"every box of (p, q) pruned: no parameter set meets Table 2 to within {threshold:g} units")
 
@@ -206,12 +250,14 @@ class Minimax:
     certificate: Certificate
 
 
-def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, margin: float = 0.01) -> Minimax:
+def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, margin: float = 0.01,
+                start=None) -> Minimax:
     """The smallest t such that some (x1, x2, p, q) meets every row of Table 2 to within t units.
 
-    A branch-and-bound point meeting ``start_threshold`` starts a Nelder–Mead descent over (p, q) of the
-    Chebyshev fit in (x1, x2) (``best_at``); ``certify`` then proves ``misfit − margin`` infeasible,
-    so the optimum lies in (lower_bound, misfit].
+    A Nelder–Mead descent over (p, q) of the Chebyshev fit in (x1, x2) (``best_at``) starts from ``start``'s (p, q)
+    (e.g. the least-squares fit), or, without one, from a branch-and-bound point meeting ``start_threshold``;
+    ``certify`` then shows ``misfit − margin`` infeasible, so the optimum lies in (lower_bound, misfit] whatever
+    local optimum the descent found.
     """
     from scipy.optimize import minimize
 
@@ -219,20 +265,22 @@ def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, mar
         raise ValueError(f"margin must lie in (0, start_threshold = {start_threshold:g}), got {margin!r}")
     lam0 = np.asarray(lam0, float)
     V, u = np.asarray(speeds_kmh, float) / KMH_PER_MS, np.asarray(last_digits, float) / KMH_PER_MS
-    start = certify(lam0, speeds_kmh, last_digits, threshold=start_threshold)
-    if start.proved or start.best is None or start.best_misfit > start_threshold:
-        raise ValueError(f"found no fit within {start_threshold:g} units ({start.message}): raise start_threshold")
+    if start is None:
+        found = certify(lam0, speeds_kmh, last_digits, threshold=start_threshold)
+        if found.proved or found.best is None or found.best_misfit > start_threshold:
+            raise ValueError(f"found no fit within {start_threshold:g} units ({found.message}): raise start_threshold")
+        start = found.best
 
     def largest(pq):
         fit = best_at(pq[0], pq[1], lam0, V, u)
         return np.inf if fit is None else float(np.abs(misfits(fit, lam0, speeds_kmh, last_digits)).max())
 
-    descent = minimize(largest, start.best[2:], method="Nelder-Mead",
+    descent = minimize(largest, np.asarray(start, float)[2:], method="Nelder-Mead",
                        options=dict(xatol=1e-12, fatol=1e-10, maxiter=4000))
     fit = best_at(*descent.x, lam0, V, u)
     row_misfits = misfits(fit, lam0, speeds_kmh, last_digits)
     misfit = float(np.abs(row_misfits).max())
-    proof = certify(lam0, speeds_kmh, last_digits, threshold=misfit - margin)
+    proof = certify(lam0, speeds_kmh, last_digits, threshold=misfit - margin, witness=False)
     if not proof.proved:
         raise RuntimeError(f"the descent stopped at {misfit:.4f} units, but {misfit - margin:.4f} could not be "
                            f"proven infeasible ({proof.message}): a better fit exists, e.g. {proof.best}")
