@@ -207,7 +207,7 @@ def auto07p_times(model, branch, quick: bool) -> dict | None:
     out = {"branch": theirs.seconds, "special": theirs.special}
     if not quick:
         for kind, name in (("LPC", "fold curve"), ("PD", "flip curve")):
-            curve = auto07p.locus(theirs, kind)
+            curve = auto07p.wheelset_locus(theirs, kind)
             out[name] = {"seconds": curve.seconds, "points": curve.points, "special": curve.special}
     return out
 

@@ -29,7 +29,7 @@ def test_auto07p_finds_the_same_special_points(parameters):
     ours = paper_branch(parameters)
     theirs = auto07p.continue_cycles(paper_model("B27", parameters=parameters), ours.points[3],
                                      speed_kmh=(100.0, 170.0))
-    assert [kind for kind, _, _ in theirs.special] == [s.kind for s in ours.special] == ["LPC", "LPC", "PD", "PD", "LPC"]
+    assert [kind for kind, _, _ in theirs.special] == [s.kind.label for s in ours.special] == ["LPC", "LPC", "PD", "PD", "LPC"]
     for (kind, speed_kmh, period), point in zip(theirs.special, ours.special):
         assert speed_kmh == pytest.approx(point.speed_kmh, rel=1e-7), kind
         assert period == pytest.approx(point.period, rel=1e-7), kind

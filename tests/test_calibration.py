@@ -3,17 +3,18 @@ import numpy as np
 import pytest
 
 from wheelset import Parameters
+from wheelset.numerics import Kind
 from wheelset.reproduction import calibration, numbers, reconstruction, registry
 
-RECONSTRUCTION_SECTION51_KMH = {"LPC": (143.0485652611552, 135.37624235442667, 144.48975119717667),
-                                "PD": (143.57415567287728, 144.2052391845375)}
+RECONSTRUCTION_SECTION51_KMH = {Kind.LPC: (143.0485652611552, 135.37624235442667, 144.48975119717667),
+                                Kind.PD: (143.57415567287728, 144.2052391845375)}
 """The §5.1 special speeds of the reconstruction as the project computed them before the new core (regression)."""
 
 
 def test_the_reconstruction_keeps_its_section51_speeds():
     special = numbers.paper_branch("reconstruction").special
     for kind, speeds in RECONSTRUCTION_SECTION51_KMH.items():
-        ours = [s.speed_kmh for s in special if s.kind == kind]
+        ours = [s.speed_kmh for s in special if s.kind is kind]
         assert ours == pytest.approx(speeds, rel=1e-8)
 
 

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics import codegen
+from wheelset import environment
+from wheelset.numerics import cache, codegen
+from wheelset.numerics.errors import UnsafeCacheError
 from wheelset.numerics.field import SymbolicVectorField
 
 x, y, r = sp.symbols("x y r")
@@ -24,7 +26,7 @@ def oscillator(shift: float = 0.0) -> SymbolicVectorField:
 @pytest.fixture
 def private_cache(tmp_path, monkeypatch):
     directory = tmp_path / "cache"
-    monkeypatch.setenv(codegen.CACHE_ENVIRONMENT_VARIABLE, str(directory))
+    monkeypatch.setattr(cache, "_configured", directory)
     monkeypatch.setattr(codegen, "_LOADED", {})
     return directory
 
@@ -37,7 +39,7 @@ def test_an_entry_is_written_once_and_read_back(private_cache):
     field = oscillator(0.125)
     assert np.allclose(field.rhs([0.5, 0.25], [0.3]), [0.15 - 0.25 - 0.5 * 0.3125 + 0.125, 0.5 + 0.075 - 0.25 * 0.3125])
     meta = json.loads((entry(private_cache, field) / "field.json").read_text())
-    assert meta["key"] == codegen.field_key(field) and codegen.entry_is_valid(entry(private_cache, field), meta["key"])
+    assert meta["key"] == codegen.field_key(field) and cache.is_valid(entry(private_cache, field), meta["key"])
     assert oct(os.stat(private_cache).st_mode & 0o777) == "0o700"
 
 
@@ -54,10 +56,10 @@ def test_a_corrupt_or_stale_entry_is_rebuilt_not_imported(private_cache, monkeyp
     meta_path = entry(private_cache, field) / "field.json"
     meta = json.loads(meta_path.read_text())
     meta_path.write_text(json.dumps(dict(meta, key="0" * 64)))
-    assert not codegen.entry_is_valid(entry(private_cache, field), codegen.field_key(field))
+    assert not cache.is_valid(entry(private_cache, field), codegen.field_key(field))
     monkeypatch.setattr(codegen, "_LOADED", {})
     assert oscillator(0.25).rhs([0.0, 0.0], [0.0]) == pytest.approx([0.25, 0.0])
-    assert codegen.entry_is_valid(entry(private_cache, field), codegen.field_key(field))
+    assert cache.is_valid(entry(private_cache, field), codegen.field_key(field))
 
 
 @pytest.mark.parametrize("damage", ["garbage data", "truncated index"])
@@ -83,9 +85,9 @@ def test_a_directory_others_can_write_is_refused(tmp_path, monkeypatch):
     shared = tmp_path / "shared"
     shared.mkdir()
     shared.chmod(0o777)
-    monkeypatch.setenv(codegen.CACHE_ENVIRONMENT_VARIABLE, str(shared))
+    monkeypatch.setattr(cache, "_configured", shared)
     monkeypatch.setattr(codegen, "_LOADED", {})
-    with pytest.raises(codegen.UnsafeCacheError, match="can be written by others"):
+    with pytest.raises(UnsafeCacheError, match="can be written by others"):
         oscillator(0.5).compiled
     assert not (shared / "fields").exists()
 
@@ -103,8 +105,8 @@ FILL = textwrap.dedent("""
 
 
 def test_two_processes_filling_the_cache_at_once_agree(private_cache):
-    environment = dict(os.environ, **{codegen.CACHE_ENVIRONMENT_VARIABLE: str(private_cache)})
-    processes = [subprocess.Popen([sys.executable, "-c", FILL], env=environment, stdout=subprocess.PIPE,
+    env = dict(os.environ, **{environment.CACHE_VARIABLE: str(private_cache)})
+    processes = [subprocess.Popen([sys.executable, "-c", FILL], env=env, stdout=subprocess.PIPE,
                                   stderr=subprocess.PIPE, text=True) for _ in range(2)]
     outputs = [process.communicate(timeout=600) for process in processes]
     assert all(process.returncode == 0 for process in processes), [err[-2000:] for _, err in outputs]
@@ -112,5 +114,16 @@ def test_two_processes_filling_the_cache_at_once_agree(private_cache):
     assert len(values) == 1
     (directory,) = (private_cache / "fields").iterdir()
     meta = json.loads((directory / "field.json").read_text())
-    assert codegen.entry_is_valid(directory, meta["key"])
+    assert cache.is_valid(directory, meta["key"])
     assert not list(directory.glob("*.tmp"))
+
+
+def test_the_environment_chooses_the_cache_directory(tmp_path, monkeypatch):
+    """Read at the edge (wheelset.environment), not by the generic layer."""
+    monkeypatch.setenv(environment.CACHE_VARIABLE, str(tmp_path / "mine"))
+    assert environment.cache_directory() == tmp_path / "mine"
+    monkeypatch.delenv(environment.CACHE_VARIABLE)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert environment.cache_directory() == tmp_path / "xdg" / "wheelset"
+    monkeypatch.setenv(environment.PROGRESS_VARIABLE, "off")
+    assert not environment.progress_enabled()

@@ -3,12 +3,11 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics import cycles, examples, minaug
-from wheelset.numerics.field import SymbolicVectorField, contract
-from wheelset.numerics.flow import Flow
+from wheelset.numerics import (ContinuationSettings, FlipCurveProblem, Flow, FoldCurveProblem, Kind,
+                               PeriodicOrbitProblem, Scales, Shooting, SymbolicVectorField, TorusCurveProblem,
+                               examples, from_orbits, track)
 from wheelset.numerics.normal_form import first_lyapunov_coefficient, second_lyapunov_coefficient
-from wheelset.numerics.palc import ContinuationSettings
-from wheelset.numerics.shooting import Shooting
+from wheelset.numerics.tensors import contract
 
 x, y, u, w, a, b = sp.symbols("x y u w a b")
 SETTINGS = ContinuationSettings(step=0.01, max_step=0.2, max_points=300)
@@ -23,10 +22,10 @@ def radial(g, k, rho0):
 
 def first_special(kind, flow, parameter_index, first, second):
     """The first special point of ``kind`` on the branch through two orbits."""
-    branch = cycles.from_orbits(flow, first, second, parameter_index, (-5, 5), state_scale=1.0,
-                                period_scale=2 * np.pi, parameter_scale=0.1, stop_after=1)
+    problem = PeriodicOrbitProblem(Shooting(flow), first.parameters, parameter_index, Scales(1.0, 2 * np.pi, 0.1))
+    branch = from_orbits(problem, first, second, ContinuationSettings(bounds=((-5, 5),), stop_after=1))
     (point,) = branch.special
-    assert point.kind == kind
+    assert point.kind is kind
     return point
 
 
@@ -47,17 +46,17 @@ def test_cusp_of_cycles_and_its_coefficient():
     omega = 1 + k * (rho - 0.5)
     first, second = (shooting.correct([np.sqrt(rho + 0.05), 0.0], 2 * np.pi / omega, [beta1 + d, beta2])
                      for d in (3e-3, 2.9e-3))
-    lpc = first_special("LPC", flow, 0, first, second)
+    lpc = first_special(Kind.LPC, flow, 0, first, second)
     assert lpc.parameter == pytest.approx(beta1, abs=1e-10)
-    curve = minaug.track(flow, "LPC", lpc.orbit, (0, 1), ((-1, 1), (-2, 2)), settings=SETTINGS)
-    (cpc,) = [s for s in curve.special if s.kind == "CPC"]
+    curve = track(FoldCurveProblem, flow, lpc.orbit, (0, 1), ((-1, 1), (-2, 2)), settings=SETTINGS)
+    (cpc,) = curve.of_kind(Kind.CPC)
     assert cpc.converged
     assert cpc.free == pytest.approx([0.125, -0.75], abs=1e-8)
     assert cpc.amplitude ** 2 == pytest.approx(0.5, abs=1e-8)
     assert cpc.period == pytest.approx(2 * np.pi, rel=1e-9)
     assert cpc.coefficient == pytest.approx(-1 / k ** 2, rel=1e-6)
     # Both parameters turn at the cusp, which is reported once, as the CPC (no TP beside it).
-    assert all(np.abs(s.free - cpc.free).max() > 1e-3 for s in curve.special if s.kind == "TP")
+    assert all(np.abs(s.free - cpc.free).max() > 1e-3 for s in curve.of_kind(Kind.TP))
     # Towards (0, 0) the folds end where their cycles shrink to the equilibrium (a Bautin point).
     assert "shrink to an equilibrium" in curve.message
     # Every point of the curve is a fold: g = g_ρ = 0 on its cycle.
@@ -94,23 +93,23 @@ def test_fold_flip_on_the_flip_curve_and_on_the_fold_curve(fold_flip_system):
     flow = fold_flip_system
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.2, 0, 0, 0], 2 * np.pi, [-0.9, beta]) for beta in (-0.05, -0.04))
-    pd = first_special("PD", flow, 1, first, second)
+    pd = first_special(Kind.PD, flow, 1, first, second)
     assert pd.parameter == pytest.approx(0.0, abs=1e-10) and pd.coefficient == pytest.approx(0.7, rel=1e-6)
-    flip_curve = minaug.track(flow, "PD", pd.orbit, (0, 1), ((-2, 0.5), (-1, 1)), settings=SETTINGS)
-    (lppd,) = [s for s in flip_curve.special if s.kind == "LPPD"]
+    flip_curve = track(FlipCurveProblem, flow, pd.orbit, (0, 1), ((-2, 0.5), (-1, 1)), settings=SETTINGS)
+    (lppd,) = flip_curve.of_kind(Kind.LPPD)
     assert lppd.converged and lppd.free == pytest.approx([-1.0, 0.0], abs=1e-8)
     assert all(abs(p.free[1]) < 1e-9 for p in flip_curve.points), "the flip curve is β = 0"
 
     first, second = (shooting.correct([1.2, 0, 0, 0], 2 * np.pi, [mu, -0.3]) for mu in (-0.95, -0.951))
-    lpc = first_special("LPC", flow, 0, first, second)
-    fold_curve = minaug.track(flow, "LPC", lpc.orbit, (0, 1), ((-2, 0.5), (-1, 1)), settings=SETTINGS)
-    (lppd,) = [s for s in fold_curve.special if s.kind == "LPPD"]
+    lpc = first_special(Kind.LPC, flow, 0, first, second)
+    fold_curve = track(FoldCurveProblem, flow, lpc.orbit, (0, 1), ((-2, 0.5), (-1, 1)), settings=SETTINGS)
+    (lppd,) = fold_curve.of_kind(Kind.LPPD)
     assert lppd.converged and lppd.free == pytest.approx([-1.0, 0.0], abs=1e-8)
     assert all(abs(p.free[0] + 1) < 1e-9 for p in fold_curve.points), "the fold curve is μ = −1"
     # Off its two critical multipliers a fold cycle has −e^{βT} and −e^{−T}: stable exactly where β < 0.
     assert all(p.stable == (p.free[1] < 0) for p in fold_curve.points if abs(p.free[1]) > 1e-3)
     assert {p.stable for p in fold_curve.points} == {True, False}
-    assert fold_curve.points[5].parameter == tuple(fold_curve.points[5].orbit.parameters[[0, 1]])
+    assert np.array_equal(fold_curve.points[5].free, fold_curve.points[5].parameters[[0, 1]])
 
 
 def test_flip_curve_with_a_known_turning_point():
@@ -121,10 +120,10 @@ def test_flip_curve_with_a_known_turning_point():
     flow = Flow(SymbolicVectorField(planar + half_twist(a + b ** 2 - sp.Rational(1, 4), 1), (x, y, u, w), (a, b)))
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.0, 0, 0, 0], 2 * np.pi, [mu, 0.3]) for mu in (0.1, 0.11))
-    pd = first_special("PD", flow, 0, first, second)
+    pd = first_special(Kind.PD, flow, 0, first, second)
     assert pd.parameter == pytest.approx(0.16, abs=1e-10)
-    curve = minaug.track(flow, "PD", pd.orbit, (0, 1), ((-1, 1), (-1, 1)), settings=SETTINGS)
-    turns = [s for s in curve.special if s.kind == "TP"]
+    curve = track(FlipCurveProblem, flow, pd.orbit, (0, 1), ((-1, 1), (-1, 1)), settings=SETTINGS)
+    turns = curve.of_kind(Kind.TP)
     (tp,) = [s for s in turns if s.turning == 0]
     assert tp.converged and tp.free == pytest.approx([0.25, 0.0], abs=1e-8)
     for point in curve.points[::10]:
@@ -140,12 +139,12 @@ def test_generalised_flip_where_the_cubic_coefficient_changes_sign():
     flow = Flow(SymbolicVectorField(planar + half_twist(a, 1, cubic=b), (x, y, u, w), (a, b)))
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.0, 0, 0, 0], 2 * np.pi, [mu, 0.5]) for mu in (-0.05, -0.04))
-    pd = first_special("PD", flow, 0, first, second)
+    pd = first_special(Kind.PD, flow, 0, first, second)
     assert pd.parameter == pytest.approx(0.0, abs=1e-10) and pd.coefficient == pytest.approx(0.5, rel=1e-6)
-    curve = minaug.track(flow, "PD", pd.orbit, (0, 1), ((-1, 1), (-1, 1)), settings=SETTINGS)
-    (gpd,) = [s for s in curve.special if s.kind == "GPD"]
+    curve = track(FlipCurveProblem, flow, pd.orbit, (0, 1), ((-1, 1), (-1, 1)), settings=SETTINGS)
+    (gpd,) = curve.of_kind(Kind.GPD)
     assert gpd.converged and gpd.free == pytest.approx([0.0, 0.0], abs=1e-8)
-    assert gpd.coefficient is None, "the quintic coefficient of a GPD is not computed (minaug.GeneralisedFlip)"
+    assert gpd.coefficient is None, "the quintic coefficient of a GPD is not computed (codim2_events.GeneralisedFlip)"
     assert all(abs(p.free[0]) < 1e-9 for p in curve.points), "the flip curve is μ1 = 0"
 
 
@@ -163,14 +162,14 @@ def test_torus_curve_and_its_one_to_one_resonance():
     flow = Flow(field)
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.0, 0, 0, 0], 2 * np.pi, [mu, 0.2]) for mu in (0.0, 0.005))
-    ns = first_special("NS", flow, 0, first, second)
+    ns = first_special(Kind.NS, flow, 0, first, second)
     assert ns.parameter == pytest.approx(0.04, abs=1e-9)
-    curve = minaug.track(flow, "NS", ns.orbit, (0, 1), ((-1, 1), (0.05, 0.3)), settings=SETTINGS)
+    curve = track(TorusCurveProblem, flow, ns.orbit, (0, 1), ((-1, 1), (0.05, 0.3)), settings=SETTINGS)
     for point in curve.points[::5]:
         assert point.free[0] == pytest.approx(point.free[1] ** 2, abs=1e-8)
         root = np.sqrt(complex(point.free[1] ** 2 - 0.01))
         assert point.extra == pytest.approx(np.cos(2 * np.pi * root).real, abs=1e-7)
-    assert [s.kind for s in curve.special] == ["R1"]
+    assert [s.kind for s in curve.special] == [Kind.R1]
     (r1,) = curve.special
     # κ = 1 fixes μ2 sharply.  μ1 less so: at R1 the multiplier 1 is triple, so the shooting equations
     # themselves are singular there (the torus curve meets a fold curve) and the location stops at

@@ -4,15 +4,24 @@ import pytest
 import sympy as sp
 
 from wheelset.continuation import continue_cycles, cycle_at
-from wheelset.numerics import cycles, examples
-from wheelset.numerics.field import SymbolicVectorField
-from wheelset.numerics.flow import Flow, IntegrationError
-from wheelset.numerics.hopf import locate_hopf
-from wheelset.numerics.palc import ContinuationSettings
-from wheelset.numerics.results import STATUS_LEFT_DOMAIN, STATUS_STOPPED
-from wheelset.numerics.shooting import Shooting, ShootingError
+from wheelset.numerics import (ContinuationSettings, CorrectorFailure, Flow, IntegrationError, Kind,
+                               PeriodicOrbitProblem, Scales, Shooting, ShootingError, Status, SymbolicVectorField,
+                               continuation, cycles, examples, from_hopf, from_orbits, locate_hopf, switch_at_flip)
 
 x, y, z, mu = sp.symbols("x y z mu")
+
+
+def hopf_branch(flow, hopf, bounds, amplitude=1e-2, **settings):
+    """The cycles born at ``hopf``, states weighed alike (scale 1)."""
+    problem = PeriodicOrbitProblem.for_hopf(Shooting(flow), hopf, initial_amplitude=amplitude,
+                                            scales=Scales(1.0, 2 * np.pi / hopf.omega, abs(hopf.parameter) or 1.0))
+    return from_hopf(problem, hopf, ContinuationSettings(bounds=(bounds,), **settings))
+
+
+def orbit_branch(flow, first, second, bounds, scales, segments=1, coefficients=True):
+    """The branch in parameter 0 through two nearby orbits."""
+    problem = PeriodicOrbitProblem(Shooting(flow, segments), first.parameters, 0, scales, coefficients=coefficients)
+    return from_orbits(problem, first, second, ContinuationSettings(bounds=(bounds,)))
 
 
 @pytest.fixture(scope="module")
@@ -38,9 +47,9 @@ def flip_system():
 def test_exact_fold_of_cycles(fold_system):
     field, flow, k = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
-    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0)
+    branch = hopf_branch(flow, hopf, (-1.5, 0.3))
     (lpc,) = branch.special
-    assert lpc.kind == "LPC" and lpc.converged and lpc.message == ""
+    assert lpc.kind is Kind.LPC and lpc.converged and lpc.message == ""
     assert lpc.parameter == pytest.approx(-1.0, abs=1e-10)
     assert lpc.bracket[0] <= lpc.parameter + 1e-12 and lpc.parameter - 1e-12 <= lpc.bracket[1]
     assert lpc.period == pytest.approx(2 * np.pi, rel=1e-9)
@@ -50,15 +59,21 @@ def test_exact_fold_of_cycles(fold_system):
     assert not stable[1] and stable[-1], "unstable (subcritical) before the fold, stable after"
     # At a fold, 1 is a double multiplier with a Jordan block: rounding splits it by its square root.
     assert np.sort(np.abs(lpc.multipliers - 1))[1] < 1e-6
-    assert branch.status == STATUS_LEFT_DOMAIN and branch.success and "left the domain" in branch.message
+    assert branch.status is Status.LEFT_DOMAIN and branch.success and "left the domain" in branch.message
+    assert branch.of_kind(Kind.LPC) == [lpc] and branch.of_kind(Kind.PD) == []
+    # The fold sits between points index − 1 and index; the pieces on either side are the two branches.
+    assert branch.points[lpc.index - 1].parameter > -1.0 and branch.points[lpc.index].parameter > -1.0
+    below, above = branch.pieces(Kind.LPC)
+    assert len(below) + len(above) == len(branch.points)
+    assert all(not p.stable for p in below[1:]) and all(p.stable for p in above[1:])
 
 
 def test_stop_after_a_fold_then_correct_at_a_given_parameter(fold_system):
     """The outer cycles are ρ = 1 + √(1 + μ), with period 2π / (1 + k(ρ − 1))."""
     field, flow, k = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
-    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0, stop_after=1)
-    assert [s.kind for s in branch.special] == ["LPC"] and branch.status == STATUS_STOPPED
+    branch = hopf_branch(flow, hopf, (-1.5, 0.3), stop_after=1)
+    assert [s.kind for s in branch.special] == [Kind.LPC] and branch.status is Status.STOPPED
     assert branch.message.startswith("stopped after 1")
     cycle = cycles.cycle_at(flow, branch.points[-1], -0.99, 0)
     assert cycle.parameter == -0.99 and cycle.stable
@@ -114,9 +129,8 @@ def test_exact_period_doubling(flip_system):
     first = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.05])
     second = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.04])
     assert sorted(first.multipliers.real) == pytest.approx(sorted([1, -np.exp(-0.1 * np.pi), -np.exp(-2 * np.pi)]), rel=1e-8)
-    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
-                                parameter_scale=0.1, segments=2)
-    (pd,) = [s for s in branch.special if s.kind == "PD"]
+    branch = orbit_branch(flow, first, second, (-0.1, 0.1), Scales(0.1, 2 * np.pi, 0.1), segments=2)
+    (pd,) = branch.of_kind(Kind.PD)
     assert pd.converged
     assert pd.parameter == pytest.approx(0.0, abs=1e-10)
     assert pd.period == pytest.approx(2 * np.pi, rel=1e-10)
@@ -133,9 +147,9 @@ def test_a_pair_of_close_flips_is_not_stepped_over(monkeypatch):
     first, second = (shooting.correct([1.0, 0, 0], 2 * np.pi, [p]) for p in (-0.3, -0.29))
 
     def flips():
-        branch = cycles.from_orbits(flow, first, second, 0, (-0.3, 0.3), state_scale=0.1, period_scale=2 * np.pi,
-                                    parameter_scale=1.0, segments=2, coefficients=False)
-        return [s.parameter for s in branch.special if s.kind == "PD"]
+        branch = orbit_branch(flow, first, second, (-0.3, 0.3), Scales(0.1, 2 * np.pi, 1.0), segments=2,
+                              coefficients=False)
+        return [s.parameter for s in branch.of_kind(Kind.PD)]
 
     assert flips() == pytest.approx([-0.02, 0.02], abs=1e-8)
     # Without the limit on how far multipliers may move per step, both flips fall inside one step.
@@ -156,9 +170,8 @@ def test_symmetry_breaking_branch_point_of_cycles():
     flow = Flow(symmetric_system())
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.3, -0.28))
-    branch = cycles.from_orbits(flow, first, second, 0, (-0.3, 0.3), state_scale=1.0, period_scale=2 * np.pi,
-                                parameter_scale=0.3)
-    assert [s.kind for s in branch.special] == ["BP"], "a multiplier through +1 without a fold is a branch point"
+    branch = orbit_branch(flow, first, second, (-0.3, 0.3), Scales(1.0, 2 * np.pi, 0.3))
+    assert [s.kind for s in branch.special] == [Kind.BP], "a multiplier through +1 without a fold is a branch point"
     (bp,) = branch.special
     assert bp.converged and bp.parameter == pytest.approx(0.0, abs=1e-8)
     assert bp.period == pytest.approx(2 * np.pi, rel=1e-8)
@@ -178,10 +191,9 @@ def test_neimark_sacker_is_located_and_a_neutral_saddle_is_not():
     flow = Flow(torus_system(mu, 0.3))
     shooting = Shooting(flow)
     first, second = (shooting.correct([1.0, 0.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.1, -0.09))
-    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=1.0, period_scale=2 * np.pi,
-                                parameter_scale=0.1)
+    branch = orbit_branch(flow, first, second, (-0.1, 0.1), Scales(1.0, 2 * np.pi, 0.1))
     (ns,) = branch.special
-    assert ns.kind == "NS" and ns.converged and ns.parameter == pytest.approx(0.0, abs=1e-8)
+    assert ns.kind is Kind.NS and ns.converged and ns.parameter == pytest.approx(0.0, abs=1e-8)
     # A real pair ν, 1/ν passing through ν·(1/ν) = 1 makes the bialternate product vanish, but it is no torus.
     u, w = sp.symbols("u w")
     rho = x ** 2 + y ** 2
@@ -189,8 +201,7 @@ def test_neimark_sacker_is_located_and_a_neutral_saddle_is_not():
                                       (x, y, u, w), (mu,)))
     shooting = Shooting(saddle, segments=2)
     first, second = (shooting.correct([1.0, 0.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.05, -0.045))
-    branch = cycles.from_orbits(saddle, first, second, 0, (-0.05, 0.05), state_scale=1.0, period_scale=2 * np.pi,
-                                parameter_scale=0.05, segments=2)
+    branch = orbit_branch(saddle, first, second, (-0.05, 0.05), Scales(1.0, 2 * np.pi, 0.05), segments=2)
     assert branch.special == []
 
 
@@ -223,10 +234,12 @@ def test_continuation_reports_bad_starts_and_settings(fold_system):
     field, flow, _ = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
     with pytest.raises(ValueError, match="outside the range"):
-        cycles.from_hopf(flow, hopf, (0.5, 1.0))
+        hopf_branch(flow, hopf, (0.5, 1.0))
+    with pytest.raises(ValueError, match="initial_amplitude .* must be a positive number"):
+        hopf_branch(flow, hopf, (-1.5, 0.3), amplitude=-1.0)
     for bad, message in ((dict(step=0.0), "step must be a positive"), (dict(step=-0.01), "step must be a positive"),
                          (dict(max_points=0), "max_points must be"), (dict(step=1.0), "min_step ≤ step ≤ max_step"),
-                         (dict(max_step=float("nan")), "max_step must be a positive finite"),
+                         (dict(max_step=float("nan")), "max_step must be a positive number, got nan"),
                          (dict(max_points=2.5), "whole number")):
         with pytest.raises(ValueError, match=message):
             ContinuationSettings(**bad)
@@ -234,8 +247,8 @@ def test_continuation_reports_bad_starts_and_settings(fold_system):
 
 def test_corrector_accepts_its_noise_floor():
     """A corrector whose residual has rounding noise it cannot get below must converge there, not fail."""
-    from wheelset.numerics.palc import correct
-    from wheelset.numerics.problem import ContinuationProblem, Evaluation
+    from wheelset.numerics import ContinuationProblem, Evaluation
+    from wheelset.numerics.corrector import correct
 
     class NoisyCircle(ContinuationProblem):
         weights = np.ones(2)
@@ -254,24 +267,21 @@ def test_corrector_accepts_its_noise_floor():
 
 def test_a_failed_location_reports_its_bracket(fold_system, monkeypatch):
     """When the corrector fails inside the bracket, the special point says so, with the bracket, and the branch goes on."""
-    from wheelset.numerics import palc
+    from wheelset.numerics import locate
 
     field, flow, _ = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
-    original = palc.correct
 
-    def failing_while_locating(problem, predicted, direction, tolerance, max_iterations, anticipate=True):
-        if not anticipate:
-            raise palc.CorrectorFailure("injected failure")
-        return original(problem, predicted, direction, tolerance, max_iterations, anticipate)
+    def failing(*args, **kwargs):
+        raise CorrectorFailure("injected failure")
 
-    monkeypatch.setattr(palc, "correct", failing_while_locating)
-    branch = cycles.from_hopf(flow, hopf, (-1.5, 0.3), initial_amplitude=1e-2, state_scale=1.0)
+    monkeypatch.setattr(locate, "correct", failing)
+    branch = hopf_branch(flow, hopf, (-1.5, 0.3))
     (lpc,) = branch.special
     assert not lpc.converged and "corrector failed" in lpc.message and "injected" in lpc.message
     # The bracket is the ends of the step the fold was seen in: at a fold both lie on the same side of μ = −1.
     assert -1.0 <= min(lpc.bracket) and max(lpc.bracket) < -0.9
-    assert branch.status == STATUS_LEFT_DOMAIN
+    assert branch.status is Status.LEFT_DOMAIN
 
 
 @pytest.fixture(scope="module")
@@ -284,7 +294,7 @@ def test_wheelset_branch_is_confirmed_by_direct_simulation(wheelset_branch):
     """A stable cycle of the branch is the attractor reached by integrating forward from a nearby state."""
     model, hopf, branch = wheelset_branch
     point = min((p for p in branch.points if p.stable), key=lambda p: abs(p.speed_kmh - 130.0))
-    run = model.simulate(1.3 * point.orbit.state, point.parameter, 40.0, samples=40001)
+    run = model.simulate(1.3 * point.orbit.state, speed=point.speed, t_end=40.0, samples=40001)
     simulated = np.abs(run.y[0, -5000:]).max()
     assert simulated == pytest.approx(point.amplitude, rel=1e-4)
 
@@ -293,15 +303,15 @@ def test_wheelset_branch_starts_at_the_hopf_point_and_folds(wheelset_branch):
     model, hopf, branch = wheelset_branch
     # The first cycle (amplitude 1e-5 m) sits where the normal form puts it: Δv = −Re c1 |z|² / d1.
     z = 1e-5 / (2 * abs(hopf.normal_form.q[0]))
-    assert branch.points[0].parameter - hopf.speed == pytest.approx(-hopf.lyapunov * z ** 2 / hopf.transversality, rel=1e-2)
+    assert branch.points[0].speed - hopf.speed == pytest.approx(-hopf.lyapunov * z ** 2 / hopf.transversality, rel=1e-2)
     assert branch.points[0].period == pytest.approx(2 * np.pi / hopf.omega, rel=1e-3)
     # Multipliers come from the corrector's last evaluation, within ~1e-6 of the accepted cycle (palc),
     # so the trivial one is 1 to about 1e-6 of the spectral radius (a little worse beside a fold, where
     # the two multipliers near 1 are ill-conditioned); at a located flip, to rounding.
     assert all(p.orbit.trivial_multiplier_error < 1e-5 * max(1.0, np.abs(p.multipliers).max()) for p in branch.points)
-    assert all(s.orbit.trivial_multiplier_error < 1e-9 for s in branch.special if s.kind == "PD")
+    assert all(s.orbit.trivial_multiplier_error < 1e-9 for s in branch.of_kind(Kind.PD))
     kinds = [s.kind for s in branch.special]
-    assert kinds[0] == "LPC"
+    assert kinds[0] is Kind.LPC
     lpc = branch.special[0]
     assert lpc.multipliers[np.argsort(np.abs(lpc.multipliers - 1))[1]] == pytest.approx(1.0, abs=1e-4)
     assert branch.points[1].stable and not branch.points[-1].stable
@@ -311,9 +321,9 @@ def test_wheelset_branch_starts_at_the_hopf_point_and_folds(wheelset_branch):
 def test_wheelset_cycle_at_a_given_speed(wheelset_branch):
     model, hopf, branch = wheelset_branch
     near = min((p for p in branch.points if p.stable), key=lambda p: abs(p.speed_kmh - 125.0))
-    again = cycle_at(model, near, near.speed_kmh)
+    again = cycle_at(model, near, speed_kmh=near.speed_kmh)
     assert again.period == pytest.approx(near.period, rel=1e-9) and again.amplitude == pytest.approx(near.amplitude, rel=1e-8)
-    cycle = cycle_at(model, near, 125.0)
+    cycle = cycle_at(model, near, speed_kmh=125.0)
     assert cycle.speed_kmh == pytest.approx(125.0, rel=1e-14) and cycle.stable
     small = sorted((p for p in branch.points[:20] if p.stable), key=lambda p: p.speed_kmh)
     speeds, amplitudes = [p.speed_kmh for p in small], [p.amplitude for p in small]
@@ -326,12 +336,11 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
     shooting = Shooting(flow, segments=2)
     first = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.05])
     second = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.04])
-    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
-                                parameter_scale=0.1, segments=2)
-    (pd,) = [s for s in branch.special if s.kind == "PD"]
-    doubled = cycles.from_period_doubling(flow, pd, 0, (-0.05, 0.01), state_scale=0.1, parameter_scale=0.1,
-                                          amplitude=0.02, segments=2, amplitude_component=2,
-                                          settings=ContinuationSettings(max_points=30), coefficients=False)
+    branch = orbit_branch(flow, first, second, (-0.1, 0.1), Scales(0.1, 2 * np.pi, 0.1), segments=2)
+    (pd,) = branch.of_kind(Kind.PD)
+    problem, start, step = switch_at_flip(flow, pd, 0, Scales(0.1, 2 * np.pi, 0.1), amplitude=0.02, segments=2,
+                                          amplitude_component=2, coefficients=False)
+    doubled = continuation(problem, start, step, ContinuationSettings(max_points=30, bounds=((-0.05, 0.01),)))
     periodic = [p for p in doubled.points[1:] if p.parameter < -1e-3]
     assert len(periodic) >= 5
     for point in periodic:
@@ -339,7 +348,7 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
         assert point.amplitude == pytest.approx(np.sqrt(-point.parameter / c), rel=1e-6)
 
 
-TYPE_B_ROUTE = ["LPC", "LPC", "SBP", "SBP", "LPC", "LPC", "SBP", "SBP", "LPC"]
+TYPE_B_ROUTE = [Kind.LPC, Kind.LPC, Kind.SBP, Kind.SBP, Kind.LPC, Kind.LPC, Kind.SBP, Kind.SBP, Kind.LPC]
 """Type-B conicity (amplitude 0.35) with F_T, 60–250 km/h: two folds, then four symmetry-breaking pitchforks,
 two of them beside folds, before the cycles approach a heteroclinic cycle between two saddle equilibria."""
 
@@ -348,8 +357,8 @@ def type_b_branch(factor: float = 1.0):
     from wheelset import WheelsetModel, conicity
 
     model = WheelsetModel(conicity=conicity.type_b(0.35), lateral_force=True)
-    return model, continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False, step=0.02 * factor,
-                                  min_step=1e-5 * factor, max_step=0.3 * factor)
+    settings = ContinuationSettings(step=0.02 * factor, min_step=1e-5 * factor, max_step=0.3 * factor)
+    return model, continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), settings=settings, progress=False)
 
 
 def half_period_tests(model, point):
@@ -378,12 +387,12 @@ def test_symmetric_type_b_branch_tells_folds_from_pitchforks(type_b):
     for special in branch.special:
         assert special.converged, special.message
         assert special.bracket_values[0] * special.bracket_values[1] <= 0, special
-        if special.kind == "SBP":
+        if special.kind is Kind.SBP:
             assert np.min(np.abs(special.orbit.half_multipliers + 1)) < 1e-6
     tests = np.array([half_period_tests(model, p) for p in branch.points])
     changes = np.sum(np.sign(tests[:-1]) != np.sign(tests[1:]), axis=0)
-    assert changes.tolist() == [TYPE_B_ROUTE.count("SBP"), TYPE_B_ROUTE.count("LPC")]
-    assert branch.status == STATUS_STOPPED and "heteroclinic" in branch.message, branch.message
+    assert changes.tolist() == [TYPE_B_ROUTE.count(Kind.SBP), TYPE_B_ROUTE.count(Kind.LPC)]
+    assert branch.status is Status.STOPPED and "heteroclinic" in branch.message, branch.message
 
 
 def test_type_b_route_does_not_depend_on_the_step_sizes(type_b):
@@ -393,7 +402,7 @@ def test_type_b_route_does_not_depend_on_the_step_sizes(type_b):
         _, other = type_b_branch(factor)
         assert [s.kind for s in other.special] == TYPE_B_ROUTE
         assert [s.speed_kmh for s in other.special] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
-        assert other.status == STATUS_STOPPED and "heteroclinic" in other.message
+        assert other.status is Status.STOPPED and "heteroclinic" in other.message
 
 
 ROUTE_SCRIPT = """
@@ -402,7 +411,7 @@ from wheelset import WheelsetModel, conicity
 from wheelset.continuation import continue_cycles
 model = WheelsetModel(conicity=conicity.type_b(0.35), lateral_force=True)
 branch = continue_cycles(model, model.hopf(), speed_kmh=(60.0, 250.0), progress=False)
-print(json.dumps([[s.kind, s.speed_kmh, s.converged] for s in branch.special] + [branch.message]))
+print(json.dumps([[s.kind.name, s.speed_kmh, s.converged] for s in branch.special] + [branch.message]))
 """
 
 
@@ -418,6 +427,6 @@ def test_type_b_route_on_a_generic_cpu_with_an_empty_cache(type_b, tmp_path):
     out = subprocess.run([sys.executable, "-c", ROUTE_SCRIPT], env=env, capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stderr[-2000:]
     *points, message = json.loads(out.stdout.strip().splitlines()[-1])
-    assert [kind for kind, _, _ in points] == TYPE_B_ROUTE and all(converged for _, _, converged in points)
+    assert [kind for kind, _, _ in points] == [k.name for k in TYPE_B_ROUTE] and all(converged for _, _, converged in points)
     assert [speed for _, speed, _ in points] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
     assert "heteroclinic" in message

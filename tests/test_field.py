@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics.field import SymbolicVectorField, contract
+from wheelset.numerics.field import SymbolicVectorField
+from wheelset.numerics.tensors import contract
 
 
 def finite_difference(f, x, h=1e-6):
@@ -19,7 +20,7 @@ def finite_difference(f, x, h=1e-6):
 
 def test_wheelset_derivatives_match_finite_differences(model_extended, rng):
     field = model_extended.field
-    p = model_extended.parameter_vector(35.0)
+    p = model_extended.parameter_vector(speed=35.0)
     x = rng.normal(scale=[2e-3, 5e-2, 1e-3, 3e-2])
     J = field.jacobian(x, p)
     assert np.allclose(J, finite_difference(lambda z: field.rhs(z, p), x, 1e-7), rtol=1e-6, atol=1e-6 * np.abs(J).max())
@@ -33,7 +34,7 @@ def test_wheelset_derivatives_match_finite_differences(model_extended, rng):
 
 
 def test_tensors_are_symmetric(model_extended):
-    D4 = model_extended.field.derivative(np.array([1e-3, 0, 2e-4, 0]), model_extended.parameter_vector(30.0), 4)
+    D4 = model_extended.field.derivative(np.array([1e-3, 0, 2e-4, 0]), model_extended.parameter_vector(speed=30.0), 4)
     assert np.allclose(D4, np.transpose(D4, (0, 2, 1, 3, 4)))
     assert np.allclose(D4, np.transpose(D4, (0, 4, 3, 2, 1)))
 

@@ -4,15 +4,16 @@ import pytest
 
 from wheelset import linear
 from wheelset.conicity import ExpressionConicity, type_a
-from wheelset.model import DELTA1, WheelsetModel
+from wheelset.model import WheelsetModel
+from wheelset.parameters import DELTA1
 from wheelset.numerics.normal_form import first_lyapunov_coefficient
-from wheelset.units import kmh_to_ms
+from wheelset.units import kmh_to_ms, ms_to_kmh
 
 
 @pytest.mark.parametrize("speed", [0.0, -3.0, float("nan"), float("inf")])
 def test_rejects_bad_speed(model_a, speed):
     with pytest.raises(ValueError, match="positive number of m/s"):
-        model_a.linearisation(speed)
+        model_a.linearisation(speed=speed)
 
 
 def test_rejects_conicity_without_formula():
@@ -28,13 +29,13 @@ def test_non_smooth_conicity_is_rejected():
 def test_jacobian_is_eq4(model_b):
     P, lam0 = model_b.parameters, model_b.lambda0
     for speed in (10.0, 25.0, 60.0):
-        assert np.allclose(model_b.linearisation(speed), linear.jacobian_at_origin(P.coefficients, lam0, speed))
+        assert np.allclose(model_b.linearisation(speed=speed), linear.jacobian_at_origin(P.coefficients, lam0, speed))
 
 
 def test_characteristic_polynomial_is_eq5(model_b):
     speed = 27.0
     c = linear.characteristic_coefficients(model_b.parameters.coefficients, model_b.lambda0, speed)
-    assert np.allclose(np.poly(model_b.linearisation(speed)), c, rtol=1e-10)
+    assert np.allclose(np.poly(model_b.linearisation(speed=speed)), c, rtol=1e-10)
 
 
 @pytest.mark.parametrize("fixture", ["model_a", "model_b", "model_extended"])
@@ -46,20 +47,21 @@ def test_closed_form_speed_and_frequency_match_eigenvalues(fixture, request):
     assert linear.hopf_frequency(a, model.lambda0) == pytest.approx(hopf.omega, rel=1e-11)
     assert linear.hurwitz_delta3(a, model.lambda0, hopf.speed) == pytest.approx(0.0, abs=1e-9 * abs(
         linear.hurwitz_delta3(a, model.lambda0, 0.5 * hopf.speed)))
-    assert hopf.speed_kmh == pytest.approx(3.6 * hopf.speed)
+    assert hopf.speed_kmh == pytest.approx(ms_to_kmh(hopf.speed))
 
 
 def test_stability_changes_at_the_hopf_point(model_b):
     hopf = model_b.hopf()
-    assert model_b.eigenvalues(0.99 * hopf.speed).real.max() < 0
-    assert model_b.eigenvalues(1.01 * hopf.speed).real.max() > 0
+    assert model_b.eigenvalues(speed=0.99 * hopf.speed).real.max() < 0
+    assert model_b.eigenvalues(speed=1.01 * hopf.speed).real.max() > 0
     assert hopf.transversality > 0
 
 
 def test_transversality_against_finite_differences(model_a):
     hopf = model_a.hopf()
     h = 1e-5 * hopf.speed
-    slope = (model_a.eigenvalues(hopf.speed + h).real.max() - model_a.eigenvalues(hopf.speed - h).real.max()) / (2 * h)
+    slope = (model_a.eigenvalues(speed=hopf.speed + h).real.max()
+             - model_a.eigenvalues(speed=hopf.speed - h).real.max()) / (2 * h)
     assert hopf.transversality == pytest.approx(slope, rel=1e-6)
 
 
@@ -67,7 +69,7 @@ def test_eigenvectors_of_eqs_15_16(model_a):
     hopf = model_a.hopf()
     a = model_a.parameters.coefficients
     q0, p0 = linear.hopf_eigenvectors(a, model_a.lambda0, hopf.speed, hopf.omega)
-    A0 = model_a.linearisation(hopf.speed)
+    A0 = model_a.linearisation(speed=hopf.speed)
     assert np.allclose(A0 @ q0, 1j * hopf.omega * q0, atol=1e-8 * np.abs(A0).max())
     assert np.allclose(A0.T @ p0, -1j * hopf.omega * p0, atol=1e-8 * np.abs(A0).max())
 
@@ -75,7 +77,7 @@ def test_eigenvectors_of_eqs_15_16(model_a):
 @pytest.mark.parametrize("fixture", ["model_a", "model_b", "model_extended"])
 def test_forms_of_eqs_13_14_match_symbolic(fixture, request, rng):
     model = request.getfixturevalue(fixture)
-    p = model.parameter_vector(30.0)
+    p = model.parameter_vector(speed=30.0)
     a, lam = model.parameters.coefficients, model.conicity
     B = linear.quadratic_form(a, lam.derivative(0.0, 1))
     C = linear.cubic_form(a, lam.derivative(0.0, 2), model.delta1 / model.parameters.m)
@@ -116,8 +118,8 @@ def test_lateral_force_enters_the_cubic_term(model_extended):
 
 
 def test_hopf_bracket_without_crossing(model_a):
-    with pytest.raises(ValueError, match=r"crosses the imaginary axis for speeds in \[10, 100\] km/h"):
-        model_a.hopf(bracket_kmh=(10.0, 100.0))
+    with pytest.raises(ValueError, match=r"crosses the imaginary axis for speed_kmh in \[10, 100\] km/h"):
+        model_a.hopf(speed_kmh=(10.0, 100.0))
 
 
 def test_bifurcation_speed_without_hopf():
@@ -131,8 +133,8 @@ def test_simulation_decays_below_and_grows_above_the_hopf_speed(model_b):
     """Direct time simulation confirms the linear stability change."""
     vb = model_b.hopf().speed
     x0 = [1e-4, 0, 0, 0]
-    below = model_b.simulate(x0, 0.9 * vb, 4.0)
-    above = model_b.simulate(x0, 1.1 * vb, 4.0)
+    below = model_b.simulate(x0, speed=0.9 * vb, t_end=4.0)
+    above = model_b.simulate(x0, speed=1.1 * vb, t_end=4.0)
     assert np.abs(below.y[0, -200:]).max() < 0.5e-4
     assert np.abs(above.y[0, -200:]).max() > 2e-4
 
@@ -141,7 +143,8 @@ def test_supercritical_cycle_amplitude_matches_normal_form(model_b):
     """Independent check of l1: the attracting cycle just above v_b has |z|² ≈ −d1 Δv / Re c1."""
     hopf = model_b.hopf()
     dv = 2e-4 * hopf.speed
-    run = model_b.simulate([1e-4, 0, 0, 0], hopf.speed + dv, 600.0, samples=60001, rtol=1e-10, atol=1e-14)
+    run = model_b.simulate([1e-4, 0, 0, 0], speed=hopf.speed + dv, t_end=600.0, samples=60001, rtol=1e-10,
+                           atol=1e-14)
     amplitude = np.abs(run.y[0, -6000:]).max()
     radius = np.sqrt(-hopf.transversality * dv / hopf.lyapunov)
     predicted = 2 * radius * np.abs(hopf.normal_form.q[0])
@@ -154,11 +157,11 @@ def test_kmh_conversion():
 
 def test_bad_input_to_the_model_is_named(model_b):
     with pytest.raises(ValueError, match="t_end must be a positive number of seconds"):
-        model_b.simulate([1e-3, 0, 0, 0], 30.0, -1.0)
+        model_b.simulate([1e-3, 0, 0, 0], speed=30.0, t_end=-1.0)
     with pytest.raises(ValueError, match="t_end must be a positive"):
-        model_b.simulate([1e-3, 0, 0, 0], 30.0, -1e-9)
+        model_b.simulate([1e-3, 0, 0, 0], speed=30.0, t_end=-1e-9)
     with pytest.raises(ValueError, match="four finite numbers"):
-        model_b.simulate([1e-3, 0, 0], 30.0, 1.0)
+        model_b.simulate([1e-3, 0, 0], speed=30.0, t_end=1.0)
     with pytest.raises(ValueError, match="f11_mn must be a finite number of MN"):
         model_b.hopf(f11_mn="1.5e6")
     # N given where MN is asked for: quoted back in MN, with the slip named.
@@ -170,7 +173,7 @@ def test_bad_input_to_the_model_is_named(model_b):
     with pytest.raises(TypeError, match="Parameters object"):
         WheelsetModel("paper")
     with pytest.raises(TypeError, match="pair"):
-        model_b.hopf(bracket_kmh=120)
+        model_b.hopf(speed_kmh=120)
 
 
 def test_creep_coefficient_in_the_wrong_unit_is_caught():
@@ -183,21 +186,80 @@ def test_creep_coefficient_in_the_wrong_unit_is_caught():
 
 @pytest.mark.parametrize("speed_kmh, options, error, message", [
     (120.0, {}, TypeError, "pair"),
-    ((float("nan"), 160.0), {}, ValueError, "positive numbers of km/h"),
-    ((-100.0, 160.0), {}, ValueError, "positive numbers of km/h"),
+    ((float("nan"), 160.0), {}, ValueError, "each end of speed_kmh must be a positive number of km/h"),
+    ((-100.0, 160.0), {}, ValueError, "each end of speed_kmh must be a positive number of km/h"),
     ((160.0, 100.0), {}, ValueError, "increasing"),
     ((130.0, 160.0), {}, ValueError, r"Hopf point at 91.53\d* km/h lies outside speed_kmh = \[130, 160\] km/h"),
-    ((80.0, 160.0), dict(step=0.0), ValueError, "step must be a positive"),
-    ((80.0, 160.0), dict(step=-0.02), ValueError, "step must be a positive"),
-    ((80.0, 160.0), dict(max_points=0), ValueError, "max_points"),
-    ((80.0, 160.0), dict(max_amplitude=-1.0), ValueError, "max_amplitude"),
-    ((80.0, 160.0), dict(initial_amplitude=-1.0), ValueError, "initial_amplitude .* must be a positive"),
+    ((80.0, 160.0), dict(max_amplitude=-1.0), ValueError, "max_amplitude must be a positive number of m"),
+    ((80.0, 160.0), dict(segments=0), ValueError, "segments"),
 ])
 def test_continue_cycles_rejects_bad_input(model_b, speed_kmh, options, error, message):
     from wheelset.continuation import continue_cycles
 
     with pytest.raises(error, match=message):
         continue_cycles(model_b, model_b.hopf(), speed_kmh=speed_kmh, progress=False, **options)
+
+
+def test_symmetric_cycles_need_odd_equations(model_extended):
+    from wheelset.continuation import continue_cycles
+
+    assert model_extended.symmetry is None, "eq.(27) is not even"
+    with pytest.raises(ValueError, match="symmetric=True needs odd equations"):
+        continue_cycles(model_extended, model_extended.hopf(), speed_kmh=(80.0, 160.0), symmetric=True,
+                        progress=False)
+
+
+@pytest.mark.parametrize("settings, message", [
+    (dict(step=0.0), "step must be a positive"),
+    (dict(step=-0.02), "step must be a positive"),
+    (dict(max_points=0), "max_points"),
+    (dict(step=0.5, max_step=0.3), "min_step ≤ step ≤ max_step"),
+    (dict(stop_after=0), "stop_after"),
+])
+def test_continuation_settings_reject_bad_values(settings, message):
+    from wheelset.numerics import ContinuationSettings
+
+    with pytest.raises(ValueError, match=message):
+        ContinuationSettings(**settings)
+    with pytest.raises(ValueError, match="unknown continuation settings"):
+        ContinuationSettings().replace(stepsize=0.1)
+
+
+@pytest.mark.parametrize("call, keyword", [
+    (lambda m: m.eigenvalues(30.0), "speed_kmh=, speed="),
+    (lambda m: m.linearisation(30.0), "speed_kmh=, speed="),
+    (lambda m: m.parameter_vector(30.0, 1.5e6), "speed_kmh=, speed=, f11_mn=, f11="),
+    (lambda m: m.simulate([1e-3, 0, 0, 0], 30.0, 4.0), "speed_kmh=, speed=, t_end="),
+    (lambda m: m.ramp([100.0, 120.0], [1e-3, 0, 0, 0]), "speed_kmh="),
+    (lambda m: m.hopf((50.0, 200.0)), "speed_kmh="),
+])
+def test_old_positional_calls_name_the_keyword(model_b, call, keyword):
+    """Speeds and creep coefficients are keywords that say their unit; the old positional call says which."""
+    with pytest.raises(TypeError, match=f"takes these as keywords that say their unit: {keyword}"):
+        call(model_b)
+
+
+def test_both_units_of_one_quantity_are_refused(model_b):
+    with pytest.raises(TypeError, match="give the speed once"):
+        model_b.eigenvalues(speed=30.0, speed_kmh=108.0)
+    with pytest.raises(TypeError, match="give f11 once"):
+        model_b.parameter_vector(speed=30.0, f11=1e6, f11_mn=1.0)
+    assert np.allclose(model_b.eigenvalues(speed=30.0), model_b.eigenvalues(speed_kmh=108.0), rtol=1e-14)
+
+
+def test_results_read_at_a_glance(model_b):
+    """A result's repr is a one-line summary in km/h and MN, its arrays left to its attributes."""
+    from wheelset.continuation import continue_cycles
+    from wheelset.numerics import ContinuationSettings, Status
+
+    hopf = model_b.hopf()
+    assert repr(hopf).startswith("HopfPoint(v = 91.") and "km/h" in repr(hopf) and len(repr(hopf)) < 200
+    branch = continue_cycles(model_b, hopf, speed_kmh=(80.0, 95.0), settings=ContinuationSettings(max_points=30),
+                             progress=False)
+    assert branch.status in (Status.LEFT_DOMAIN, Status.MAX_POINTS) and branch.settings.max_points == 30
+    assert len(repr(branch)) < 400 and "evaluations" in repr(branch)
+    assert branch.counts.evaluations >= len(branch.points) and branch.counts.integrations > 0
+    assert "km/h" in repr(branch.points[3]) and len(repr(branch.points[3])) < 200
 
 
 def test_messages_quote_km_per_hour(model_b):
@@ -210,11 +272,11 @@ def test_messages_quote_km_per_hour(model_b):
 def test_simulation_stops_at_a_displacement_bound(model_b):
     """A disturbance growing onto a 1.5 mm cycle stops where it first reaches 1 mm; a bad bound is an error."""
     hopf = model_b.hopf()
-    run = model_b.simulate([5e-4, 0, 0, 0], 1.5 * hopf.speed, 60.0, max_displacement=1e-3)
+    run = model_b.simulate([5e-4, 0, 0, 0], speed=1.5 * hopf.speed, t_end=60.0, max_displacement=1e-3)
     assert run.status == 1 and 0 < run.t_events[0][0] < 60.0
     assert abs(abs(run.y_events[0][0][0]) - 1e-3) < 1e-9 and np.abs(run.y[0]).max() <= 1e-3
-    with pytest.raises(ValueError, match="max_displacement"):
-        model_b.simulate([2e-3, 0, 0, 0], hopf.speed, 1.0, max_displacement=0.0)
+    with pytest.raises(ValueError, match="max_displacement must be a positive number of m"):
+        model_b.simulate([2e-3, 0, 0, 0], speed=hopf.speed, t_end=1.0, max_displacement=0.0)
 
 
 def test_hopf_curve_reads_like_the_curves_of_cycles(model_b):
@@ -225,9 +287,9 @@ def test_hopf_curve_reads_like_the_curves_of_cycles(model_b):
     assert curve.success and len(curve.points) == 4 and curve.special == []
     for point in curve.points:
         assert point.speed_kmh == pytest.approx(point.numerical_speed_kmh, abs=1e-6)
-        # At (v, f11) = .parameter (SI) a pair of eigenvalues of A0 is on the axis, at ±2πi/.period.
-        speed, f11_n = point.parameter
-        mu = model_b.eigenvalues(speed, f11_mn=f11_n / 1e6)
+        # At (v, f11) a pair of eigenvalues of A0 is on the axis, at ±2πi/.period; the rest on the left.
+        mu = model_b.eigenvalues(speed=point.speed, f11=point.f11)
         critical = mu[np.argmin(np.abs(mu.real))]
         assert abs(critical.real) < 1e-6 and point.period == pytest.approx(2 * np.pi / abs(critical.imag), rel=1e-8)
-        assert point.amplitude == 0.0
+        assert point.amplitude == 0.0 and point.stable
+        assert np.allclose(np.sort(np.abs(point.multipliers))[-2:], 1.0, atol=1e-6)

@@ -43,6 +43,11 @@ def test_brusselator(A):
     assert hopf.lyapunov == pytest.approx(-(A ** 2 + 2) / (2 * (2 * A ** 2 + 1)), rel=1e-9)
     # Re μ = (B − 1 − A²)/2, and the equilibrium (A, B/A) moves with B.
     assert hopf.transversality == pytest.approx(0.5, rel=1e-9)
+    # Found from the eigenvalues alone, the equilibrium followed from B = 0.5 by Newton's method.
+    located = locate_hopf(field, [A, 0.5 / A], [A, 0.5], 1, (0.5, 2.0 + A ** 2))
+    assert located.parameter == pytest.approx(1 + A ** 2, rel=1e-11)
+    assert located.state == pytest.approx([A, (1 + A ** 2) / A], rel=1e-11)
+    assert located.lyapunov == pytest.approx(hopf.lyapunov, rel=1e-9)
 
 
 def locate_hopf_moving_equilibrium(field, A):

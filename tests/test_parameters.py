@@ -5,6 +5,7 @@ import pytest
 
 import numpy as np
 
+from wheelset.numerics import ConvergenceError
 from wheelset.parameters import Parameters
 from wheelset.reproduction.reconstruction import constraint_residuals, family_member
 
@@ -33,7 +34,7 @@ def test_reconstruction_is_a_member_of_the_family():
 
 def test_family_member_reports_a_start_far_from_the_family():
     far = Parameters.paper().replace(W=Parameters.paper().W * 50)
-    with pytest.raises(RuntimeError, match="no family member"):
+    with pytest.raises(ConvergenceError, match="no family member"):
         family_member(0.2, far, max_nfev=40)
 
 
@@ -51,8 +52,9 @@ def test_coefficients_of_eq4():
 
 
 @pytest.mark.parametrize("field, value, message", [
-    ("m", -1.0, "positive"), ("J", 0.0, "positive"), ("k1x", -5.0, ">= 0"),
-    ("f11", float("nan"), "finite"), ("W", "heavy", "finite"),
+    ("m", -1.0, "parameter m must be a positive number of kg, got -1.0"), ("J", 0.0, "J must be a positive"),
+    ("k1x", -5.0, "stiffness k1x must be a finite number ≥ 0 of N/m, got -5.0"),
+    ("f11", float("nan"), "f11 must be a positive number of N, got nan"), ("W", "heavy", "W must be a positive number"),
 ])
 def test_rejects_unphysical(field, value, message):
     with pytest.raises(ValueError, match=message):

@@ -7,6 +7,7 @@ itself (``parameters``, ``conicity``, ``model``, ``linear``, ``continuation``,
 (the registry of the paper's numbers, the reconstruction of Table 1, the
 report and the figures the book calls).
 """
+from . import environment  # noqa: F401  (first: it configures the generic layer from the environment)
 from .conicity import GaussianSum, type_a, type_b, type_b_extended
 from .model import HopfPoint, WheelsetModel
 from .parameters import Parameters

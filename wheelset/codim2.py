@@ -1,115 +1,135 @@
-"""Codimension-2 bifurcations of the wheelset in (v, f11): §5.2, Fig.6 and Fig.7; km/h and MN at this edge.
+"""Codimension-2 bifurcations of the wheelset: curves in two parameters (§5.2, Fig.6, Fig.7); units at this edge.
 
-``track(model, special_point, f11_mn=(lo, hi), speed_kmh=(lo, hi))``
+``track(model, special_point, speed_kmh=(lo, hi), f11_mn=(lo, hi))``
 continues the curve of folds (LPC), flips (PD) or tori (NS) of cycles
 through a special point of a branch from ``continuation.continue_cycles``,
-in both directions, until each end leaves the box, the curve closes, or a
-step fails (``numerics.minaug`` over ``numerics.palc``).
-``hopf_curve(model, f11_mn=(lo, hi))`` gives the Hopf curve of the trivial
-equilibrium from the closed form eq.(8) (a4 and a7 are proportional to f11),
-each point checked against the eigenvalues, with any generalised-Hopf point
-(``"GH"``, l1 = 0) located and its second Lyapunov coefficient.
+in both directions, until each end leaves the box, the curve closes, its
+cycles shrink to an equilibrium, or a step fails (``numerics.tracking``).
+The two free parameters are the two keywords given, in their order: any
+two of ``speed_kmh`` (km/h), ``f11_mn`` (MN) and the conicity's shape
+parameters, by name (dimensionless, e.g. ``epsilon=(0, 1)``).
 
-A curve has ``.points`` (``.speed_kmh``, ``.f11_mn``, ``.period``,
-``.amplitude``, ``.multipliers``, ``.orbit``), ``.special`` (``.kind`` in
-``KINDS``, ``.speed_kmh``, ``.f11_mn``, ``.coefficient``, ``.converged``,
-``.bracket``), ``.status`` and ``.message``.  f11 is in MN here, the unit of
-the paper's Fig.6.  The Hopf curve is one of equilibria, sampled on a grid
-of f11: its points have ``.speed_kmh``, ``.f11_mn``, ``.parameter``,
-``.period`` (2π/ω) and ``.amplitude`` (0) but no multipliers or orbit, and
-a GH point's ``.bracket`` is the pair of samples between which l1 changed
-sign (the point itself is located by Brent's method to 1e-12 MN).
+``hopf_curve(model, f11_mn=(lo, hi))`` samples the Hopf curve of the
+trivial equilibrium from the closed form eq.(8) (a4 and a7 are proportional
+to f11), each point checked against the eigenvalues, with any
+generalised-Hopf point (``Kind.GH``, l1 = 0) located and its second
+Lyapunov coefficient.
+
+Every point has ``.speed_kmh``, ``.speed`` (m/s), ``.f11_mn`` and ``.f11`` (N), whatever pair is free.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import brentq
 
 from . import linear
-from .continuation import SpecialCycle
-from .model import F11, SPEED, WheelsetModel, check_speed_range
+from .continuation import SpecialCycle, progress_bar
+from .model import F11, SPEED, SpeedAndCreep, WheelsetModel
 from .numerics import hopf as generic_hopf
-from .numerics import minaug, results
-from .numerics.field import contract
+from .numerics.checks import interval, whole
+from .numerics.errors import NumericsError
+from .numerics.curves import FlipCurveProblem, FoldCurveProblem
+from .numerics.kinds import Kind
 from .numerics.normal_form import second_lyapunov_coefficient
-from .numerics.palc import ContinuationSettings, ProgressBar
-from .numerics.results import STATUS_LEFT_DOMAIN
-from .units import check_range, kmh_to_ms, ms_to_kmh
+from .numerics.results import Branch, CurvePoint as GenericCurvePoint, SpecialCurvePoint, Status, recast
+from .numerics.settings import ContinuationSettings
+from .numerics.tensors import contract
+from .numerics.torus import TorusCurveProblem
+from .numerics.tracking import DEFAULT_SETTINGS
+from .numerics.tracking import track as track_curve
+from .units import f11_range, keywords_only, ms_to_kmh, n_to_mn, speed_range
 
-KINDS = ("CPC", "LPPD", "GPD", "R1", "R2", "LPNS", "PDNS", "TP", "GH")
-"""The codimension-2 points reported on curves (TP: a turning point of a curve in f11 or in the speed)."""
+__all__ = ["CurvePoint", "GeneralisedHopf", "HopfCurvePoint", "SpecialPoint", "crossings", "hopf_curve",
+           "nearest_point", "track"]
 
-
-class SpeedF11Mixin:
-    @property
-    def speed_kmh(self) -> float:
-        return ms_to_kmh(float(self.free[0]))
-
-    @property
-    def f11_mn(self) -> float:
-        return float(self.free[1]) / 1e6
+CURVES = {Kind.LPC: FoldCurveProblem, Kind.PD: FlipCurveProblem, Kind.NS: TorusCurveProblem}
+"""The curve followed through a special point of each kind."""
 
 
-@dataclass(frozen=True)
-class CurvePoint(SpeedF11Mixin, results.CurvePoint):
-    """A point of a codimension-1 curve in (v, f11)."""
+@dataclass(frozen=True, repr=False)
+class CurvePoint(SpeedAndCreep, GenericCurvePoint):
+    """A point of a codimension-1 curve in two parameters."""
 
 
-@dataclass(frozen=True)
-class SpecialPoint(SpeedF11Mixin, results.SpecialCurvePoint):
-    """A codimension-2 point on a curve in (v, f11)."""
+@dataclass(frozen=True, repr=False)
+class SpecialPoint(SpeedAndCreep, SpecialCurvePoint):
+    """A codimension-2 point on a curve in two parameters."""
+
+    keywords: tuple = ()
+    """The keywords of the curve's two free parameters (e.g. ("speed_kmh", "f11_mn"))."""
 
     @property
     def turning_in(self) -> str | None:
-        """For a TP: the parameter in which the curve turns ("speed" or "f11")."""
-        return None if self.turning is None else ("speed", "f11")[self.turning]
+        """For a TP: the keyword of the parameter in which the curve turns."""
+        return None if self.turning is None else self.keywords[self.turning]
+
+    def _bracket(self, keyword: str, convert):
+        if keyword not in self.keywords:
+            raise ValueError(f"{keyword} is not free on this curve (its free parameters: {self.keywords})")
+        k = self.keywords.index(keyword)
+        return tuple(convert(float(end[k])) for end in self.bracket)
 
     @property
-    def bracket_kmh_mn(self):
-        """The two ends of the location's bracket as (km/h, MN) pairs."""
-        return tuple((ms_to_kmh(float(b[0])), float(b[1]) / 1e6) for b in self.bracket)
+    def bracket_kmh(self) -> tuple[float, float]:
+        """The speeds (km/h) at the two ends of the location's final bracket."""
+        return self._bracket("speed_kmh", ms_to_kmh)
+
+    @property
+    def bracket_f11_mn(self) -> tuple[float, float]:
+        """The values of f11 (MN) at the two ends of the location's final bracket."""
+        return self._bracket("f11_mn", n_to_mn)
 
 
-def _as(kind, point):
-    return kind(**{f.name: getattr(point, f.name) for f in fields(point)})
+def free_parameters(model: WheelsetModel, ranges: dict) -> tuple[tuple[int, int], tuple, tuple]:
+    """The two free parameters named by the keywords of ``ranges``: (indices, bounds in SI, keywords)."""
+    if len(ranges) != 2:
+        raise TypeError(f"a curve has two free parameters: give exactly two ranges among speed_kmh=, f11_mn= and "
+                        f"the conicity's shape parameters {sorted(model.shape_parameters)}; got {sorted(ranges)}")
+    known = {"speed_kmh": (SPEED, speed_range), "f11_mn": (F11, f11_range)}
+    known |= {name: (index, lambda value, name=name: interval(value, name)) for name, index in
+              model.shape_parameters.items()}
+    unknown = set(ranges) - set(known)
+    if unknown:
+        raise TypeError(f"unknown range {sorted(unknown)[0]}=: the free parameters of a curve are speed_kmh=, "
+                        f"f11_mn= or a shape parameter of the conicity ({sorted(model.shape_parameters) or 'none'})")
+    indices = tuple(known[keyword][0] for keyword in ranges)
+    bounds = tuple(known[keyword][1](value) for keyword, value in ranges.items())
+    return indices, bounds, tuple(ranges)
 
 
-def _check_box(f11_mn, name="f11_mn"):
-    return check_range(f11_mn, name, "MN", "(0.2, 2.0)")
-
-
-def describe(u_free) -> str:
-    return f"v = {ms_to_kmh(u_free[0]):.4f} km/h, f11 = {u_free[1] / 1e6:.5f} MN"
-
-
-def track(model: WheelsetModel, special_point: SpecialCycle, f11_mn, speed_kmh, *, step: float = 0.01,
-          min_step: float = 1e-5, max_step: float = 0.1, max_points: int = 600, segments: int = 1,
-          callback=None, progress: bool = True):
-    """The curve of ``special_point``'s kind (LPC, PD or NS of cycles) in (v, f11), within the box."""
-    if not isinstance(model, WheelsetModel):
-        raise TypeError(f"model must be a WheelsetModel, got {type(model).__name__}")
-    if not isinstance(special_point, SpecialCycle) or special_point.kind not in minaug.KINDS:
-        raise ValueError(f"special_point must be an LPC, PD or NS point of continue_cycles, got {special_point!r:.80}")
-    f_lo, f_hi = _check_box(f11_mn)
-    v_lo, v_hi = check_speed_range(speed_kmh)
-    here_f11 = float(special_point.orbit.parameters[F11]) / 1e6
-    if not (f_lo <= here_f11 <= f_hi and v_lo <= special_point.speed_kmh <= v_hi):
-        raise ValueError(f"the {special_point.kind} point at ({special_point.speed_kmh:.6g} km/h, {here_f11:.6g} MN) "
-                         f"lies outside the box speed_kmh = [{v_lo:g}, {v_hi:g}], f11_mn = [{f_lo:g}, {f_hi:g}]")
-    settings = ContinuationSettings(step=step, min_step=min_step, max_step=max_step, max_points=max_points)
-    box = ((kmh_to_ms(v_lo), kmh_to_ms(v_hi)), (f_lo * 1e6, f_hi * 1e6))
-    n = model.field.dim
+def _label(model, indices, keywords, segments: int):
+    names = {SPEED: lambda v: f"v = {ms_to_kmh(v):.4f} km/h", F11: lambda f: f"f11 = {n_to_mn(f):.5f} MN"}
 
     def label(u):
-        return describe(u[n * segments + 1:n * segments + 3])
+        n = model.field.dim * segments
+        values = u[n + 1:n + 3]
+        return ", ".join(names[i](v) if i in names else f"{k} = {v:.6g}" for i, k, v in zip(indices, keywords, values))
+    return label
 
-    bar = (lambda problem: ProgressBar(max_points, label, f"{special_point.kind} curve")) if progress else None
-    curve = minaug.track(model.flow, special_point.kind, special_point.orbit, (SPEED, F11), box, segments=segments,
-                         settings=settings, callback=callback, progress=bar, label=label)
-    return results.Branch([_as(CurvePoint, p) for p in curve.points], [_as(SpecialPoint, s) for s in curve.special],
-                          curve.status, curve.message)
+
+@keywords_only("speed_kmh", "f11_mn", keep=2)
+def track(model: WheelsetModel, special_point: SpecialCycle, *, settings: ContinuationSettings | None = None,
+          segments: int = 1, progress: bool | None = None, callback=None, **ranges) -> Branch:
+    """The curve of ``special_point``'s kind (LPC, PD or NS of cycles) in the two parameters of ``ranges``."""
+    if not isinstance(model, WheelsetModel):
+        raise TypeError(f"model must be a WheelsetModel, got {type(model).__name__}")
+    if not isinstance(special_point, SpecialCycle) or special_point.kind not in CURVES:
+        raise ValueError(f"special_point must be an LPC, PD or NS point of continue_cycles, got {special_point!r:.80}")
+    indices, bounds, keywords = free_parameters(model, ranges)
+    here = special_point.orbit.parameters[list(indices)]
+    if not all(lo <= v <= hi for v, (lo, hi) in zip(here, bounds)):
+        raise ValueError(f"the {special_point.kind} point at {special_point.where()} lies outside the box "
+                         + ", ".join(f"{k} = {ranges[k]}" for k in keywords))
+    settings = settings or DEFAULT_SETTINGS
+    label = _label(model, indices, keywords, segments)
+    bar = progress_bar(progress, settings.max_points, label, f"{special_point.kind} curve")
+    curve = track_curve(CURVES[special_point.kind], model.flow, special_point.orbit, indices, bounds,
+                        settings=settings, segments=segments, callback=callback, progress=bar, label=label)
+    curve.points = [recast(p, CurvePoint) for p in curve.points]
+    curve.special = [replace(recast(s, SpecialPoint), keywords=keywords) for s in curve.special]
+    return curve
 
 
 def nearest_point(curve, speed_kmh: float, f11_mn: float) -> int:
@@ -118,7 +138,7 @@ def nearest_point(curve, speed_kmh: float, f11_mn: float) -> int:
 
 
 def crossings(curve, *, f11_mn: float | None = None, speed_kmh: float | None = None) -> list[tuple[float, float]]:
-    """Where a curve of ``track`` crosses the line f11 = ``f11_mn`` (or v = ``speed_kmh``): [(km/h, MN), ...].
+    """Where a curve crosses the line f11 = ``f11_mn`` (or v = ``speed_kmh``): [(km/h, MN), ...].
 
     Each crossing is interpolated by cubics in the point index through the four points around it (the
     curve's steps are long where it is straight, so a chord can miss by a fraction of a km/h).
@@ -136,22 +156,23 @@ def crossings(curve, *, f11_mn: float | None = None, speed_kmh: float | None = N
     return out
 
 
-@dataclass(frozen=True)
-class HopfCurvePoint:
-    """A Hopf point of O at one f11: the closed-form speed and the eigenvalue check."""
+@dataclass(frozen=True, repr=False)
+class HopfCurvePoint(SpeedAndCreep):
+    """A Hopf point of O at one f11: the closed-form speed, checked by the eigenvalues."""
 
-    speed_kmh: float
-    f11_mn: float
+    parameters: np.ndarray
+    """The full parameter vector at the point (the speed of eq.(8))."""
     omega: float
     lyapunov: float
     """MATCONT's Re c1 (see ``numerics.normal_form``)."""
-    numerical_speed_kmh: float
-    """The speed where the eigenvalues of A0 cross the axis, located without the closed form."""
+    numerical_speed: float
+    """The speed (m/s) where the eigenvalues of A0 cross the axis, located without the closed form."""
+    eigenvalues: np.ndarray
+    """The eigenvalues of A0 at the point."""
 
     @property
-    def parameter(self) -> tuple[float, float]:
-        """(speed in m/s, f11 in N), as on the curves of cycles."""
-        return kmh_to_ms(self.speed_kmh), self.f11_mn * 1e6
+    def numerical_speed_kmh(self) -> float:
+        return ms_to_kmh(self.numerical_speed)
 
     @property
     def period(self) -> float:
@@ -163,77 +184,98 @@ class HopfCurvePoint:
         """0: the cycles are born with zero amplitude."""
         return 0.0
 
+    @property
+    def multipliers(self) -> np.ndarray:
+        """e^{λT}, T = 2π/ω: the Floquet multipliers the cycles born here start with (the critical pair at 1)."""
+        return np.exp(self.eigenvalues * self.period)
 
-@dataclass(frozen=True)
-class GeneralisedHopf:
-    kind: str
-    speed_kmh: float
-    f11_mn: float
+    @property
+    def stable(self) -> bool:
+        """Every eigenvalue but the critical pair ±iω in the left half-plane."""
+        others = sorted(self.eigenvalues, key=lambda mu: abs(mu.real))[2:]
+        return bool(all(mu.real < 0 for mu in others))
+
+    def __repr__(self) -> str:
+        return f"HopfCurvePoint({self.where()}, Re c1 = {self.lyapunov:.6g})"
+
+
+@dataclass(frozen=True, repr=False)
+class GeneralisedHopf(SpeedAndCreep):
+    """A generalised Hopf (Bautin) point on the Hopf curve: l1 = 0."""
+
+    parameters: np.ndarray
     coefficient: float
     """MATCONT's second Lyapunov coefficient l2 = Re c2 (no 1/ω)."""
     coefficient_invariant: float
     """Kuznetsov's textbook l2 = Re c2 / ω."""
     converged: bool
     bracket: tuple
-    """The two Hopf points (speed m/s, f11 N) between which l1 changed sign."""
+    """The (speed m/s, f11 N) of the two Hopf points between which l1 changed sign."""
     message: str = ""
+    kind: Kind = Kind.GH
+
+    @property
+    def bracket_kmh(self) -> tuple[float, float]:
+        return tuple(ms_to_kmh(v) for v, _ in self.bracket)
+
+    @property
+    def bracket_f11_mn(self) -> tuple[float, float]:
+        return tuple(n_to_mn(f) for _, f in self.bracket)
+
+    def __repr__(self) -> str:
+        return f"GeneralisedHopf({self.where()}, l2 = {self.coefficient:.6g})"
 
 
-def hopf_curve(model: WheelsetModel, f11_mn, samples: int = 121, progress: bool = True):
-    """The Hopf curve of O in (v, f11) over ``f11_mn = (lo, hi)`` MN, with any generalised-Hopf point."""
-    lo, hi = _check_box(f11_mn)
-    if int(samples) != samples or samples < 3:
-        raise ValueError(f"samples must be a whole number ≥ 3, got {samples!r}")
-    base = model.parameters
-    lam0, lam1, lam2 = (float(model.conicity.derivative(0.0, k)) for k in range(3))
+@keywords_only("f11_mn", keep=1)
+def hopf_curve(model: WheelsetModel, *, f11_mn, samples: int = 121, progress: bool | None = None) -> Branch:
+    """The Hopf curve of O in (v, f11), sampled at ``samples`` values over ``f11_mn = (lo, hi)`` MN, with any
+    generalised-Hopf point located between two samples."""
+    lo, hi = f11_range(f11_mn)
+    samples = whole(samples, "samples", minimum=3)
+    lam0 = float(model.conicity.derivative(0.0, 0))
 
-    def closed_form(f11_n):
-        return linear.bifurcation_speed(base.replace(f11=f11_n).coefficients, lam0)
+    def closed_form(f11):
+        return linear.bifurcation_speed(model.parameters.replace(f11=f11).coefficients, lam0)
 
-    def hopf_at(f11_n, speed):
-        p = model.parameter_vector(speed, f11_n)
-        return generic_hopf.hopf_point_at(model.field, np.zeros(4), p, SPEED)
-
-    bar = ProgressBar(samples, lambda f: f"f11 = {f:.4f} MN", "Hopf curve") if progress else None
-    points, message = [], f"sampled f11 over [{lo:g}, {hi:g}] MN"
-    for f in np.linspace(lo, hi, int(samples)):
+    bar = progress_bar(progress, samples, lambda f: f"f11 = {n_to_mn(f):.4f} MN", "Hopf curve")
+    points, message = [], f"sampled {samples} values of f11 over [{n_to_mn(lo):g}, {n_to_mn(hi):g}] MN"
+    for f11 in np.linspace(lo, hi, samples):
         try:
-            speed = closed_form(f * 1e6)
+            speed = closed_form(f11)
         except ValueError as err:
-            message += f"; no Hopf point at f11 = {f:.6g} MN ({err})"
+            message += f"; no Hopf point at f11 = {n_to_mn(f11):.6g} MN ({err})"
             continue
-        bracket = (kmh_to_ms(ms_to_kmh(speed) * 0.9), kmh_to_ms(ms_to_kmh(speed) * 1.1))
-        numerical = generic_hopf.locate_hopf(model.field, np.zeros(4), model.parameter_vector(bracket[0], f * 1e6),
-                                             SPEED, bracket)
-        point = hopf_at(f * 1e6, speed)
-        points.append(HopfCurvePoint(ms_to_kmh(speed), float(f), point.omega, point.lyapunov,
-                                     ms_to_kmh(numerical.parameter)))
+        p = model.parameter_vector(speed=speed, f11=f11)
+        numerical = generic_hopf.locate_hopf(model.field, np.zeros(4), model.parameter_vector(speed=0.9 * speed,
+                                             f11=f11), SPEED, (0.9 * speed, 1.1 * speed))
+        point = generic_hopf.hopf_point_at(model.field, np.zeros(4), p, SPEED)
+        points.append(HopfCurvePoint(p, point.omega, point.lyapunov, numerical.parameter,
+                                     np.linalg.eigvals(model.field.jacobian(np.zeros(4), p))))
         if bar:
-            bar.update(f)
+            bar.update(f11)
     if bar:
         bar.close()
-    special = []
-    for a, b in zip(points, points[1:]):
-        if np.sign(a.lyapunov) != np.sign(b.lyapunov):
-            special.append(_generalised_hopf(model, a.f11_mn, b.f11_mn, closed_form, hopf_at))
-    return results.Branch(points, special, STATUS_LEFT_DOMAIN, message)
+    special = [_generalised_hopf(model, a.f11, b.f11, closed_form) for a, b in zip(points, points[1:])
+               if np.sign(a.lyapunov) != np.sign(b.lyapunov)]
+    return Branch(points, special, Status.COMPLETED, message, problem="the Hopf curve of O, sampled in f11")
 
 
-def _generalised_hopf(model, f_a, f_b, closed_form, hopf_at) -> GeneralisedHopf:
-    """Locate l1 = 0 between two f11 values (MN) by Brent's method and compute l2 there."""
-    def l1(f):
-        return hopf_at(f * 1e6, closed_form(f * 1e6)).lyapunov
+def _generalised_hopf(model, f_a, f_b, closed_form) -> GeneralisedHopf:
+    """Locate l1 = 0 between two f11 values (N) by Brent's method and compute l2 there."""
+    def at(f11):
+        return model.parameter_vector(speed=closed_form(f11), f11=f11)
 
-    bracket = tuple((closed_form(f * 1e6), f * 1e6) for f in (f_a, f_b))
+    def l1(f11):
+        return generic_hopf.hopf_point_at(model.field, np.zeros(4), at(f11), SPEED).lyapunov
+
+    bracket = tuple((closed_form(f), f) for f in (f_a, f_b))
     try:
-        f = brentq(l1, f_a, f_b, xtol=1e-12)
-    except (ValueError, RuntimeError) as err:
-        return GeneralisedHopf("GH", np.nan, 0.5 * (f_a + f_b), np.nan, np.nan, False, bracket, f"not located: {err}")
-    speed = closed_form(f * 1e6)
-    p = model.parameter_vector(speed, f * 1e6)
-    x0 = np.zeros(4)
+        f = brentq(l1, f_a, f_b, xtol=1e-6)
+    except (ValueError, RuntimeError, NumericsError) as err:  # brentq raises RuntimeError
+        return GeneralisedHopf(at(0.5 * (f_a + f_b)), np.nan, np.nan, False, bracket, f"not located: {err}")
+    p, x0 = at(f), np.zeros(4)
     tensors = {k: model.field.derivative(x0, p, k) for k in (2, 3, 4, 5)}
     forms = [lambda *v, k=k: contract(tensors[k], *v) for k in (2, 3, 4, 5)]
     l2 = second_lyapunov_coefficient(model.field.jacobian(x0, p), *forms)
-    omega = hopf_at(f * 1e6, speed).omega
-    return GeneralisedHopf("GH", ms_to_kmh(speed), float(f), l2, l2 / omega, True, bracket)
+    omega = generic_hopf.hopf_point_at(model.field, x0, p, SPEED).omega
+    return GeneralisedHopf(p, l2, l2 / omega, True, bracket)

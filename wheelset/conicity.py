@@ -24,6 +24,7 @@ import numpy as np
 import sympy as sp
 from numpy.polynomial import hermite
 
+from .numerics.checks import positive
 from .numerics.field import check_smooth
 
 NOMINAL_DISPLACEMENT = 0.003
@@ -124,24 +125,16 @@ def is_symmetric(conicity, tol: float = 1e-12) -> bool:
     return abs(conicity.derivative(0.0, 1)) <= tol * max(1.0, abs(conicity.derivative(0.0, 2)))
 
 
-def _positive(value, name: str) -> float:
-    """A positive finite number, or a ``ValueError`` that names the argument."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a positive number, got {value!r}")
-    return float(value)
-
-
 def type_a(width: float = TYPE_A_WIDTHS[0]) -> GaussianSum:
     """The eq.(23) family: two Gaussians at ±3.387 mm of height 0.3378 (Table 2, λ_A); ``width`` in m."""
-    width = _positive(width, "the Type A width (m)")
+    width = positive(width, "the Type A width", "m")
     label = {w: f"λ_A{k}" for k, w in enumerate(TYPE_A_WIDTHS, start=1)}.get(width, f"λ_A(w={width:g})")
     return GaussianSum(((0.3378, 0.003387, width), (0.3378, -0.003387, width)), label)
 
 
 def type_b(amplitude: float = TYPE_B_AMPLITUDES[0]) -> GaussianSum:
     """The eq.(24) family: a narrow central Gaussian on a wide one (Table 2, λ_B)."""
-    amplitude = _positive(amplitude, "the Type B amplitude")
+    amplitude = positive(amplitude, "the Type B amplitude")
     label = {A: f"λ_B{k}" for k, A in enumerate(TYPE_B_AMPLITUDES, start=1)}.get(amplitude, f"λ_B(A={amplitude:g})")
     return GaussianSum(((amplitude, 0.0, 0.0009375), (0.3153, 0.0, 0.009965)), label)
 

@@ -2,146 +2,160 @@
 
 ``continue_cycles(model, hopf, speed_kmh=(lo, hi))`` continues the cycles
 born at a Hopf point by shooting (``numerics.cycles`` over the loop of
-``numerics.palc``).  The result is a ``Branch`` with ``.points``,
-``.special``, ``.status`` and ``.message``; each point has ``.speed_kmh``
-and ``.parameter`` (m/s), ``.period`` (s), ``.amplitude`` (max |y|, m),
-``.multipliers``, ``.stable`` and ``.orbit``; a special point adds
-``.kind`` ("LPC", "PD", "NS", "BP"), ``.coefficient`` (MATCONT's convention,
-see ``numerics.periodic_normal_form``), ``.coefficient_invariant``,
-``.converged`` and ``.bracket`` / ``.bracket_kmh``.
+``numerics.palc``).  The result is a ``numerics.Branch`` of ``Cycle`` points
+(``.speed_kmh``, ``.speed`` in m/s, ``.f11_mn``, ``.period`` (s),
+``.amplitude`` (max |y|, m), ``.multipliers``, ``.stable``, ``.orbit``) and
+``SpecialCycle`` points (also ``.kind``, a ``Kind``; ``.coefficient`` in
+MATCONT's convention, see ``numerics.periodic_normal_form``;
+``.coefficient_invariant``; ``.converged``; ``.bracket_kmh``; ``.index``),
+with ``.status``, ``.message``, ``.settings`` and ``.counts``.
 
-A progress bar (tqdm) shows the speed and the special points found; pass
-``progress=False`` to switch it off.
+A progress bar (tqdm) shows the speed and the special points found, unless
+``progress=False`` (default: on, unless ``WHEELSET_PROGRESS=0``).
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
-import numpy as np
+from . import environment
+from .model import SPEED, HopfPoint, SpeedAndCreep, WheelsetModel
+from .numerics import cycles
+from .numerics.checks import positive
+from .numerics.kinds import Kind
+from .numerics.palc import continuation
+from .numerics.progress import ProgressBar
+from .numerics.results import Branch, CyclePoint, SpecialCycle as GenericSpecialCycle, recast
+from .numerics.settings import ContinuationSettings
+from .numerics.shooting import Shooting
+from .units import keywords_only, m_to_mm, ms_to_kmh, speed_from, speed_range
 
-from .model import SPEED, HopfPoint, WheelsetModel, check_speed_range
-from .numerics import cycles, results
-from .numerics.palc import ContinuationSettings, ProgressBar
-from .units import kmh_to_ms, ms_to_kmh
+__all__ = ["Cycle", "SpecialCycle", "continue_cycles", "cycle_at", "switch_at_period_doubling",
+           "switch_at_symmetry_breaking"]
 
 
-class SpeedMixin:
-    @property
-    def speed_kmh(self) -> float:
-        """Speed of the cycle, km/h."""
-        return ms_to_kmh(self.parameter)
-
-
-@dataclass(frozen=True)
-class Cycle(SpeedMixin, results.CyclePoint):
+@dataclass(frozen=True, repr=False)
+class Cycle(SpeedAndCreep, CyclePoint):
     """A cycle of the wheelset on a branch in the speed."""
 
 
-@dataclass(frozen=True)
-class SpecialCycle(SpeedMixin, results.SpecialCycle):
-    """A located bifurcation of the wheelset's cycles (LPC, PD, NS, BP)."""
+@dataclass(frozen=True, repr=False)
+class SpecialCycle(SpeedAndCreep, GenericSpecialCycle):
+    """A located bifurcation of the wheelset's cycles (LPC, PD, NS, BP, SBP)."""
 
     @property
     def bracket_kmh(self) -> tuple[float, float]:
+        """The speeds (km/h) at the two ends of the location's final bracket."""
         return tuple(ms_to_kmh(v) for v in self.bracket)
 
 
-def _as(kind, point):
-    return kind(**{f.name: getattr(point, f.name) for f in fields(point)})
-
-
-def wheelset_branch(branch: results.Branch) -> results.Branch:
-    """The generic branch with its points in the wheelset's types (km/h properties)."""
-    return results.Branch([_as(Cycle, p) for p in branch.points], [_as(SpecialCycle, s) for s in branch.special],
-                          branch.status, branch.message)
+def wheelset_branch(branch: Branch) -> Branch:
+    """The generic branch with its points in the wheelset's types (km/h and MN properties)."""
+    branch.points = [recast(p, Cycle) for p in branch.points]
+    branch.special = [recast(s, SpecialCycle) for s in branch.special]
+    return branch
 
 
 def describe_speed(u) -> str:
     return f"v = {ms_to_kmh(u[-1]):.4f} km/h"
 
 
-def _check_model(model, hopf_point):
+def progress_bar(enabled, total: int, describe, description: str):
+    """A progress bar if ``enabled`` (None: as the environment says), else None."""
+    enabled = environment.progress_enabled() if enabled is None else enabled
+    return ProgressBar(total, describe, description) if enabled else None
+
+
+def _check(model, hopf_point):
     if not isinstance(model, WheelsetModel):
         raise TypeError(f"model must be a WheelsetModel, got {type(model).__name__}")
     if not isinstance(hopf_point, HopfPoint):
         raise TypeError(f"hopf_point must be the HopfPoint of model.hopf(), got {type(hopf_point).__name__}")
 
 
-def _options(step, min_step, max_step, max_points, max_amplitude, stop_after, progress):
-    settings = ContinuationSettings(step=step, min_step=min_step, max_step=max_step, max_points=max_points)
-    if max_amplitude is not None and (not isinstance(max_amplitude, (int, float)) or not math.isfinite(max_amplitude)
-                                      or max_amplitude <= 0):
-        raise ValueError(f"max_amplitude must be a positive number of m, got {max_amplitude!r}")
-    if stop_after is not None and (int(stop_after) != stop_after or stop_after < 1):
-        raise ValueError(f"stop_after must be a whole number ≥ 1, got {stop_after!r}")
-
-    def stop(point):
-        if max_amplitude is not None and point.amplitude > max_amplitude:
-            return (f"amplitude {1e3 * point.amplitude:.4g} mm exceeded {1e3 * max_amplitude:g} mm at "
-                    f"{point.speed_kmh if hasattr(point, 'speed_kmh') else ms_to_kmh(point.parameter):.6g} km/h")
+def amplitude_stop(max_amplitude):
+    """The stop condition of a largest amplitude (m), or None."""
+    if max_amplitude is None:
         return None
+    limit = positive(max_amplitude, "max_amplitude", "m")
 
-    bar = (lambda problem: ProgressBar(max_points, describe_speed, "cycles")) if progress else None
-    return settings, stop, bar
+    def stop(point, points):
+        if point.amplitude > limit:
+            return (f"amplitude {m_to_mm(point.amplitude):.4g} mm exceeded {m_to_mm(limit):g} mm at "
+                    f"{ms_to_kmh(point.parameter):.6g} km/h")
+        return None
+    return stop
 
 
-def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, speed_kmh, *, step: float = 0.02,
-                    min_step: float = 1e-5, max_step: float = 0.3, max_points: int = 400, coefficients: bool = True,
-                    max_amplitude: float | None = None, stop_after: int | None = None, segments: int = 1,
-                    initial_amplitude: float = 1e-5, callback=None, progress: bool = True,
-                    symmetric: bool | None = None) -> results.Branch:
+@keywords_only("speed_kmh", keep=2)
+def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, *, speed_kmh, settings=None,
+                    max_amplitude: float | None = None, coefficients: bool = True, segments: int = 1,
+                    symmetric: bool | None = None, progress: bool | None = None, callback=None) -> Branch:
     """Continue the cycles of ``model``'s Hopf point over ``speed_kmh = (low, high)`` (km/h).
 
-    ``step``, ``min_step`` and ``max_step`` are arclength steps in the
-    weighted norm (``numerics.palc``); the branch ends after ``max_points``
-    points, once the amplitude exceeds ``max_amplitude`` (m, e.g. the range
-    in which a fitted conicity is valid), or after ``stop_after`` special
-    points (as MATCONT stops at a bifurcation).  ``callback(point)`` sees
-    each point as it is accepted.  ``symmetric`` (default: whenever the
-    model is odd, ``model.symmetry``) continues symmetric cycles over half a
-    period, where folds and symmetry-breaking pitchforks (kind "SBP") are told
-    apart by construction (``numerics.shooting``).
+    ``settings`` (``numerics.ContinuationSettings``) hold the steps (weighted arclength), the point limit and
+    ``stop_after`` (end after that many special points, as MATCONT stops at a bifurcation); their bounds are
+    set from ``speed_kmh``.  The branch also ends once the amplitude exceeds ``max_amplitude`` (m, e.g. the
+    range in which a fitted conicity is valid).  ``symmetric`` (default: whenever the model is odd,
+    ``model.symmetry``) continues symmetric cycles over half a period, where folds and symmetry-breaking
+    pitchforks (``Kind.SBP``) are told apart by construction (``numerics.shooting``).  ``callback(point)``
+    sees each point as it is accepted.
     """
-    _check_model(model, hopf_point)
-    lo, hi = check_speed_range(speed_kmh)
-    if not lo <= hopf_point.speed_kmh <= hi:
+    _check(model, hopf_point)
+    lo, hi = speed_range(speed_kmh)
+    if not lo <= hopf_point.speed <= hi:
         raise ValueError(f"the Hopf point at {hopf_point.speed_kmh:.6g} km/h lies outside speed_kmh = "
-                         f"[{lo:g}, {hi:g}] km/h")
-    settings, stop, bar = _options(step, min_step, max_step, max_points, max_amplitude, stop_after, progress)
+                         f"[{ms_to_kmh(lo):g}, {ms_to_kmh(hi):g}] km/h")
     if symmetric and model.symmetry is None:
         raise ValueError("symmetric=True needs odd equations (an even conicity): this model has none")
     symmetry = model.symmetry if symmetric is None or symmetric else None
-    branch = cycles.from_hopf(model.flow, hopf_point, (kmh_to_ms(lo), kmh_to_ms(hi)), segments=segments,
-                              symmetry=symmetry,
-                              initial_amplitude=initial_amplitude, settings=settings, coefficients=coefficients,
-                              stop=stop, stop_after=stop_after, callback=callback, progress=bar,
-                              label=describe_speed)
+    settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
+    problem = cycles.PeriodicOrbitProblem.for_hopf(Shooting(model.flow, segments, symmetry=symmetry), hopf_point,
+                                                   coefficients=coefficients, label=describe_speed)
+    branch = cycles.from_hopf(problem, hopf_point, settings, stop=amplitude_stop(max_amplitude), callback=callback,
+                              progress=progress_bar(progress, settings.max_points, describe_speed, "cycles"))
     return wheelset_branch(branch)
 
 
-def cycle_at(model: WheelsetModel, near, speed_kmh: float, other=None) -> Cycle:
-    """The cycle at exactly ``speed_kmh``, corrected by shooting from a nearby cycle ``near`` of a branch
-    (or from the interpolation between ``near`` and its neighbour ``other`` across ``speed_kmh``)."""
-    lo, _ = check_speed_range((speed_kmh, speed_kmh + 1.0))
-    return _as(Cycle, cycles.cycle_at(model.flow, near, kmh_to_ms(lo), SPEED, other=other))
+@keywords_only("speed_kmh", "speed", keep=2)
+def cycle_at(model: WheelsetModel, near, *, speed_kmh=None, speed=None, other=None) -> Cycle:
+    """The cycle at exactly ``speed_kmh`` (or ``speed`` in m/s), corrected by shooting from a nearby cycle ``near``
+    of a branch (or from the interpolation between ``near`` and its neighbour ``other`` across that speed)."""
+    point = cycles.cycle_at(model.flow, near, speed_from(speed_kmh, speed), SPEED, other=other)
+    return recast(point, Cycle)
 
 
-def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, speed_kmh, *, amplitude: float = 2e-4,
-                              coefficients: bool = False, max_points: int = 100, progress: bool = False,
-                              **options) -> results.Branch:
-    """The period-2 branch born at the flip ``pd``, over ``speed_kmh = (low, high)``.
+def _scales(point):
+    return cycles.Scales(abs(point.orbit.state).max(), point.period, point.speed)
 
-    ``amplitude`` (m) is the size of the first step along the flip
-    eigenfunction.
-    """
-    lo, hi = check_speed_range(speed_kmh)
-    if pd.kind != "PD":
+
+@keywords_only("speed_kmh", keep=2)
+def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, *, speed_kmh, amplitude: float = 2e-4,
+                              settings=None, coefficients: bool = False, progress: bool | None = False) -> Branch:
+    """The period-2 branch born at the flip ``pd``, over ``speed_kmh = (low, high)``; ``amplitude`` (m) is the
+    size of the first step along the flip eigenfunction."""
+    if pd.kind is not Kind.PD:
         raise ValueError(f"switching to period 2 needs a PD point, got {pd.kind}")
-    settings, stop, bar = _options(options.pop("step", 0.02), options.pop("min_step", 1e-5),
-                                   options.pop("max_step", 0.3), max_points, None, None, progress)
-    branch = cycles.from_period_doubling(model.flow, pd, SPEED, (kmh_to_ms(lo), kmh_to_ms(hi)),
-                                         state_scale=np.abs(pd.orbit.state).max(), parameter_scale=pd.parameter,
-                                         amplitude=amplitude, settings=settings, coefficients=coefficients,
-                                         progress=bar, label=describe_speed, **options)
+    lo, hi = speed_range(speed_kmh)
+    settings = (settings or ContinuationSettings(max_points=100)).replace(bounds=((lo, hi),))
+    problem, first, second = cycles.switch_at_flip(model.flow, pd, SPEED, _scales(pd), amplitude,
+                                                   coefficients=coefficients, label=describe_speed)
+    branch = continuation(problem, first, second, settings,
+                          progress=progress_bar(progress, settings.max_points, describe_speed, "period 2"))
+    return wheelset_branch(branch)
+
+
+@keywords_only("speed_kmh", keep=2)
+def switch_at_symmetry_breaking(model: WheelsetModel, sbp: SpecialCycle, *, speed_kmh, amplitude: float = 2e-4,
+                                settings=None, coefficients: bool = True, max_amplitude: float | None = None,
+                                progress: bool | None = None) -> Branch:
+    """The branch of asymmetric cycles born at the pitchfork ``sbp`` of the symmetric ones, over ``speed_kmh``;
+    ``amplitude`` (m) is the size of the first step along the symmetry-breaking eigenfunction."""
+    if sbp.kind is not Kind.SBP:
+        raise ValueError(f"switching onto the asymmetric cycles needs an SBP point, got {sbp.kind}")
+    lo, hi = speed_range(speed_kmh)
+    settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
+    problem, first, second = cycles.switch_at_symmetry_breaking(model.flow, sbp, SPEED, _scales(sbp), amplitude,
+                                                                coefficients=coefficients, label=describe_speed)
+    branch = continuation(problem, first, second, settings, stop=amplitude_stop(max_amplitude),
+                          progress=progress_bar(progress, settings.max_points, describe_speed, "asymmetric"))
     return wheelset_branch(branch)

@@ -12,42 +12,37 @@ is built symbolically (sympy), so that its Jacobian and the forms B, C, ...
 are exact.  Every number in it is a run-time parameter of the field: the
 speed, the longitudinal creep coefficient f11 (a4 = 2 f11 b/(r0 J) and
 a7 = 2 f11 b²/J, which §5.2 varies), a1, a2, a3, a5, a6, δ1/m, δ2/m and the
-A, c, w of a Gaussian-sum conicity.  One compilation (cached on disk, see
-``numerics.codegen``) therefore serves every parameter set and every
-Gaussian sum with the same number of terms.  The generic numerics see only
-``model.field``; this module is the edge where m/s and N meet km/h and MN.
+parameters of the conicity (the A, c, w of a Gaussian sum, and any shape
+parameter such as an asymmetry, by its name).  One compilation (cached on
+disk, see ``numerics.codegen``) therefore serves every parameter set.  The
+generic numerics see only ``model.field``; this module is the edge where m/s
+and N meet km/h and MN: every method takes the speed as ``speed_kmh=`` (or
+``speed=`` in m/s) and f11 as ``f11_mn=`` (or ``f11=`` in N).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import sympy as sp
-from scipy.integrate import solve_ivp
 
 from . import linear
 from .conicity import is_even, type_b
 from .numerics import hopf as generic_hopf
+from .numerics import simulation
+from .numerics.checks import positive
+from .numerics.errors import NoCrossingError
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
-from .parameters import DELTA1, DELTA2, Parameters, check_creep_coefficient  # noqa: F401 (DELTA1/2 re-exported)
-from .units import check_range, kmh_to_ms, ms_to_kmh
+from .parameters import Parameters
+from .units import f11_from, keywords_only, kmh_to_ms, ms_to_kmh, n_to_mn, speed_from, speed_range
 
 SPEED = 0
 F11 = 1
 """Indices of the speed and of f11 in the field's parameter vector."""
 
 STATE_NAMES = ("y (m)", "ẏ (m/s)", "ψ (rad)", "ψ̇ (rad/s)")
-
-
-def check_speed(speed) -> float:
-    """Reject a speed (m/s) that is not a positive finite number."""
-    if isinstance(speed, bool) or not isinstance(speed, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(speed) or speed <= 0:
-        raise ValueError(f"speed must be a positive number of m/s, got {speed!r}")
-    return float(speed)
 
 
 def check_state(x0) -> np.ndarray:
@@ -61,24 +56,40 @@ def check_state(x0) -> np.ndarray:
     return x
 
 
-@dataclass(frozen=True)
-class HopfPoint(generic_hopf.HopfPoint):
-    """A Hopf point of the wheelset: the generic one plus its speed and f11 in the paper's units."""
+class SpeedAndCreep:
+    """The wheelset's units for a result whose full parameter vector is ``self.parameters``."""
 
     @property
     def speed(self) -> float:
-        """Bifurcation speed, m/s."""
-        return self.parameter
+        """Speed, m/s."""
+        return float(self.parameters[SPEED])
 
     @property
     def speed_kmh(self) -> float:
-        """Bifurcation speed, km/h."""
-        return ms_to_kmh(self.parameter)
+        """Speed, km/h."""
+        return ms_to_kmh(self.speed)
+
+    @property
+    def f11(self) -> float:
+        """The longitudinal creep coefficient, N."""
+        return float(self.parameters[F11])
 
     @property
     def f11_mn(self) -> float:
-        """The longitudinal creep coefficient at the point, MN."""
-        return float(self.parameters[F11]) / 1e6
+        """The longitudinal creep coefficient, MN."""
+        return n_to_mn(self.f11)
+
+    def where(self) -> str:
+        return f"v = {self.speed_kmh:.6f} km/h, f11 = {self.f11_mn:.6g} MN"
+
+
+@dataclass(frozen=True, repr=False)
+class HopfPoint(SpeedAndCreep, generic_hopf.HopfPoint):
+    """A Hopf point of the wheelset: the generic one, with its speed and f11 in the paper's units."""
+
+    def __repr__(self) -> str:
+        kind = "supercritical" if self.supercritical else "subcritical"
+        return f"HopfPoint({self.where()}, ω = {self.omega:.6g} rad/s, Re c1 = {self.lyapunov:.6g}, {kind})"
 
 
 class WheelsetModel:
@@ -119,43 +130,62 @@ class WheelsetModel:
         return SymbolicVectorField(rhs, (x1, x2, x3, x4), parameters), np.asarray(lam_values, dtype=float)
 
     @cached_property
+    def flow(self) -> Flow:
+        """The compiled flow with variational equations (for shooting)."""
+        return Flow(self.field)
+
+    @cached_property
     def symmetry(self) -> np.ndarray | None:
         """S = −I if the equations are odd (an even conicity; F_T is odd), so that symmetric cycles
         x(t + T/2) = −x(t) exist and are continued over half a period; None otherwise (eq.(27) is not even)."""
         return -np.eye(4) if is_even(self.conicity) else None
 
-    @cached_property
-    def flow(self) -> Flow:
-        """The compiled flow with variational equations (for shooting)."""
-        return Flow(self.field)
+    @property
+    def shape_parameters(self) -> dict[str, int]:
+        """The conicity's named shape parameters (e.g. an asymmetry), by their position in the parameter vector."""
+        names = getattr(self.conicity, "shape_names", ())
+        return {name: self.field.parameter_index(name) for name in names}
 
-    # --- evaluation at a speed (m/s) ------------------------------------------
-    def parameter_vector(self, speed: float, f11_n: float | None = None) -> np.ndarray:
-        """The field's parameter vector at ``speed`` (m/s) and ``f11_n`` (N, default Table 1's)."""
+    # --- the parameter vector --------------------------------------------------------------------------------------
+    @keywords_only("speed_kmh", "speed", "f11_mn", "f11")
+    def parameter_vector(self, *, speed_kmh=None, speed=None, f11_mn=None, f11=None, **shape) -> np.ndarray:
+        """The field's parameters at a speed (``speed_kmh=`` km/h or ``speed=`` m/s), f11 (``f11_mn=`` MN or
+        ``f11=`` N; default Table 1's) and the conicity's shape parameters by name (their defaults otherwise)."""
         P = self.parameters
-        f11 = P.f11 if f11_n is None else check_creep_coefficient(f11_n, "f11_n")
+        f11_n = f11_from(f11_mn, f11)
         g4, g7 = P.b / (P.r0 * P.J), P.b ** 2 / P.J
-        physical = [check_speed(speed), f11, P.a1, P.a2, P.a3, P.a5, P.a6, g4, g7,
-                    self.delta1 / P.m, self.delta2 / P.m]
-        return np.concatenate([physical, self._conicity_values])
+        physical = [speed_from(speed_kmh, speed), P.f11 if f11_n is None else f11_n, P.a1, P.a2, P.a3, P.a5, P.a6,
+                    g4, g7, self.delta1 / P.m, self.delta2 / P.m]
+        vector = np.concatenate([physical, self._conicity_values])
+        for name, value in shape.items():
+            if name not in self.shape_parameters:
+                raise TypeError(f"unknown keyword {name}=: the conicity's shape parameters are "
+                                f"{sorted(self.shape_parameters) or 'none'}")
+            vector[self.shape_parameters[name]] = float(value)
+        return vector
 
-    def rhs(self, x, speed: float) -> np.ndarray:
-        return self.field.rhs(check_state(x), self.parameter_vector(speed))
+    @keywords_only("speed_kmh", "speed", keep=1)
+    def rhs(self, x, **at) -> np.ndarray:
+        """The field at state ``x`` (keywords as ``parameter_vector``)."""
+        return self.field.rhs(check_state(x), self.parameter_vector(**at))
 
-    def jacobian(self, x, speed: float) -> np.ndarray:
-        return self.field.jacobian(check_state(x), self.parameter_vector(speed))
+    @keywords_only("speed_kmh", "speed", keep=1)
+    def jacobian(self, x, **at) -> np.ndarray:
+        """The Jacobian at state ``x`` (keywords as ``parameter_vector``)."""
+        return self.field.jacobian(check_state(x), self.parameter_vector(**at))
 
-    def linearisation(self, speed: float, f11_mn: float | None = None) -> np.ndarray:
-        """A0 of eq.(4): the Jacobian at the trivial equilibrium O at ``speed`` (m/s), ``f11_mn`` (MN)."""
-        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
-        return self.field.jacobian(np.zeros(4), self.parameter_vector(speed, f11))
+    @keywords_only("speed_kmh", "speed", "f11_mn")
+    def linearisation(self, **at) -> np.ndarray:
+        """A0 of eq.(4): the Jacobian at the trivial equilibrium O (keywords as ``parameter_vector``)."""
+        return self.field.jacobian(np.zeros(4), self.parameter_vector(**at))
 
-    def eigenvalues(self, speed: float, f11_mn: float | None = None) -> np.ndarray:
-        """Eigenvalues of A0 at ``speed`` (m/s), sorted by real part."""
-        mu = np.linalg.eigvals(self.linearisation(speed, f11_mn))
+    @keywords_only("speed_kmh", "speed", "f11_mn")
+    def eigenvalues(self, **at) -> np.ndarray:
+        """Eigenvalues of A0, sorted by real part (keywords as ``parameter_vector``)."""
+        mu = np.linalg.eigvals(self.linearisation(**at))
         return mu[np.argsort(mu.real)]
 
-    # --- §3: the Hopf bifurcation of O ----------------------------------------
+    # --- §3: the Hopf bifurcation of O -----------------------------------------------------------------------------
     @property
     def lambda0(self) -> float:
         """λ(0), the only property of the conicity that the linearisation sees."""
@@ -165,77 +195,57 @@ class WheelsetModel:
         """v_b of eq.(8), m/s (closed form; ``hopf()`` finds it from the eigenvalues)."""
         return linear.bifurcation_speed(self.parameters.coefficients, self.lambda0)
 
-    def hopf(self, bracket_kmh=(5.0, 1000.0), f11_mn: float | None = None) -> HopfPoint:
-        """The Hopf point of O, located from the eigenvalues of A0 (no closed form used).
+    def bifurcation_speed_kmh(self) -> float:
+        """v_b of eq.(8), km/h."""
+        return ms_to_kmh(self.bifurcation_speed())
 
-        ``bracket_kmh`` is the speed range searched (km/h); ``f11_mn`` (MN)
-        overrides Table 1's longitudinal creep coefficient.
-        """
-        lo, hi = check_speed_range(bracket_kmh, "bracket_kmh")
-        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
+    @keywords_only("speed_kmh", "f11_mn")
+    def hopf(self, *, speed_kmh=(5.0, 1000.0), f11_mn=None, **shape) -> HopfPoint:
+        """The Hopf point of O in the speed range ``speed_kmh`` (km/h), located from the eigenvalues of A0 (no
+        closed form used); ``f11_mn`` (MN) overrides Table 1's longitudinal creep coefficient."""
+        lo, hi = speed_range(speed_kmh)
+        start = self.parameter_vector(speed=lo, f11_mn=f11_mn, **shape)
         try:
-            point = generic_hopf.locate_hopf(self.field, np.zeros(4), self.parameter_vector(kmh_to_ms(lo), f11),
-                                             SPEED, (kmh_to_ms(lo), kmh_to_ms(hi)))
-        except generic_hopf.NoCrossingError as err:
-            raise generic_hopf.NoCrossingError(
-                f"no eigenvalue of A0 crosses the imaginary axis for speeds in [{lo:g}, {hi:g}] km/h "
-                f"(leading real part from {err.values[0]:.4g} to {err.values[1]:.4g} 1/s); widen bracket_kmh",
-                err.values) from None
-        return HopfPoint(point.state, point.parameters, point.parameter_index, point.normal_form,
-                         point.transversality)
+            point = generic_hopf.locate_hopf(self.field, np.zeros(4), start, SPEED, (lo, hi))
+        except NoCrossingError as err:
+            raise NoCrossingError(
+                f"no eigenvalue of A0 crosses the imaginary axis for speed_kmh in [{ms_to_kmh(lo):g}, "
+                f"{ms_to_kmh(hi):g}] km/h (leading real part from {err.values[0]:.4g} to {err.values[1]:.4g} 1/s); "
+                "widen speed_kmh", err.values) from None
+        return HopfPoint(point.state, point.parameters, point.parameter_index, point.normal_form, point.transversality)
 
-    # --- time simulation --------------------------------------------------------
-    def ramp(self, speeds_kmh, x0, settle: float = 60.0, tail: float = 5.0) -> np.ndarray:
-        """A quasi-static speed ramp: the attractor's max |y| (m) at each speed (km/h) in turn.
+    # --- time simulation -------------------------------------------------------------------------------------------
+    @keywords_only("speed_kmh", "f11_mn", "x0", "settle", "tail")
+    def ramp(self, *, speed_kmh, x0, f11_mn=None, settle: float = 60.0, tail: float = 5.0):
+        """A quasi-static ramp: the attractor's max |y| (m) at each value in turn, of the speed (``speed_kmh`` a
+        sequence, km/h) or of f11 (``f11_mn`` a sequence, MN, at the one speed ``speed_kmh``).
 
-        Each run lasts ``settle`` seconds and starts where the previous one
-        ended, as on a test rig whose speed is stepped; the amplitude is taken
-        over the last ``tail`` seconds.  Stepping up and then down exposes
-        hysteresis where two stable cycles coexist.
+        Each run lasts ``settle`` seconds and starts where the previous one ended, as on a test rig whose speed
+        is stepped (``numerics.simulation.stepped_ramp``); the amplitude is taken over the last ``tail``
+        seconds.  Stepping up and then down exposes hysteresis where two stable cycles coexist.
         """
-        x = check_state(x0)
-        amplitudes = []
-        for speed_kmh in speeds_kmh:
-            run = self.simulate(x, kmh_to_ms(speed_kmh), settle, samples=int(200 * settle) + 1)
-            amplitudes.append(float(np.abs(run.y[0, run.t >= settle - tail]).max()))
-            x = run.y[:, -1]
-        return np.array(amplitudes)
+        if np.ndim(f11_mn) == 1:
+            if np.ndim(speed_kmh) != 0:
+                raise TypeError("ramp one quantity: speed_kmh a sequence, or f11_mn a sequence at one speed_kmh")
+            values = [f11_from(f) for f in f11_mn]
+            p = self.parameter_vector(speed_kmh=speed_kmh, f11_mn=f11_mn[0])
+            index = F11
+        else:
+            values = [kmh_to_ms(v) for v in speed_kmh]
+            p = self.parameter_vector(speed=values[0], f11_mn=f11_mn)
+            index = SPEED
+        return simulation.stepped_ramp(self.field, check_state(x0), p, index, values, settle=settle,
+                                       tail=tail).amplitudes
 
-    def simulate(self, x0, speed: float, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
-                 f11_mn: float | None = None, max_displacement: float | None = None):
-        """Integrate from ``x0`` for ``t_end`` > 0 seconds at ``speed`` (m/s), with scipy's LSODA.
+    @keywords_only("speed_kmh", "speed", "t_end", keep=1)
+    def simulate(self, x0, *, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
+                 max_displacement: float | None = None, **at):
+        """Integrate from ``x0`` for ``t_end`` > 0 seconds with scipy's LSODA (keywords as ``parameter_vector``).
 
-        A different integrator from the shooting's own (an independent check).
-        Returns scipy's solution object; ``.t`` and ``.y`` sample ``samples`` times.  With
-        ``max_displacement`` (m) the run stops where |y| first reaches it (e.g. the range over which the
-        conicity is fitted): ``.status`` is then 1 and ``.t_events[0]`` holds the time.
+        A different integrator from the shooting's own (an independent check).  Returns scipy's solution
+        object; ``.t`` and ``.y`` sample ``samples`` times.  With ``max_displacement`` (m) the run stops where
+        |y| first reaches it: ``.status`` is then 1 and ``.t_events[0]`` holds the time.
         """
-        f11 = None if f11_mn is None else check_creep_coefficient(f11_mn, "f11_mn", "MN")
-        p = self.parameter_vector(speed, f11)
-        x0 = check_state(x0)
-        if isinstance(t_end, bool) or not isinstance(t_end, (int, float, np.integer, np.floating)) \
-                or not math.isfinite(t_end) or t_end <= 0:
-            raise ValueError(f"t_end must be a positive number of seconds (the simulation runs forward), "
-                             f"got {t_end!r}")
-        if int(samples) != samples or samples < 2:
-            raise ValueError(f"samples must be a whole number ≥ 2, got {samples!r}")
-        events = None
-        if max_displacement is not None:
-            if not isinstance(max_displacement, (int, float)) or not 0 < max_displacement < math.inf:
-                raise ValueError(f"max_displacement must be a positive number of metres, got {max_displacement!r}")
-
-            def events(t, x):
-                return abs(x[0]) - max_displacement
-            events.terminal = True
-        field = self.field
-        result = solve_ivp(lambda t, x: field.rhs(x, p), (0.0, float(t_end)), x0,
-                           method="LSODA", jac=lambda t, x: field.jacobian(x, p), events=events,
-                           t_eval=np.linspace(0.0, float(t_end), int(samples)), rtol=rtol, atol=atol)
-        if result.status < 0:
-            raise RuntimeError(f"time integration failed at speed {ms_to_kmh(speed):g} km/h: {result.message}")
-        return result
-
-
-def check_speed_range(speed_kmh, name: str = "speed_kmh") -> tuple[float, float]:
-    """A speed range ``(low, high)`` in km/h: two positive finite numbers, low < high."""
-    return check_range(speed_kmh, name, "km/h", "(100, 160)")
+        bound = None if max_displacement is None else (0, positive(max_displacement, "max_displacement", "m"))
+        return simulation.simulate(self.field, check_state(x0), self.parameter_vector(**at), t_end, samples=samples,
+                                   rtol=rtol, atol=atol, bound=bound)

@@ -26,9 +26,11 @@ from __future__ import annotations
 
 import json
 import math
-import numbers
 from dataclasses import dataclass, fields
 from importlib import resources
+
+from .numerics.checks import non_negative, positive, real
+from .units import check_creep_coefficient
 
 RECONSTRUCTION_FILE = "table1_reconstruction.json"
 CALIBRATION_FILE = "table1_calibrated.json"
@@ -38,33 +40,9 @@ DELTA1 = -1.6e11
 DELTA2 = 1.6e15
 """Quintic coefficient δ2 of the lateral force F_T of eq.(26) as printed, N/m⁵."""
 
-CREEP_RANGE_N = (1e4, 1e8)
-"""Physical range of a creep coefficient (N): from the §5.2 scans (0.29 MN) to far above any wheelset's."""
-
-
-def check_creep_coefficient(value, name: str = "f11", unit: str = "N") -> float:
-    """A creep coefficient given in ``unit`` ("N" or "MN") inside ``CREEP_RANGE_N``, returned in N.
-
-    Out of range is a ``ValueError`` that quotes the value in the unit it was
-    given and, where the number read in the other unit would be in range,
-    names the slip.
-    """
-    scales = {"N": 1.0, "MN": 1e6}
-    if unit not in scales:
-        raise ValueError(f"unit must be 'N' or 'MN', got {unit!r}")
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise ValueError(f"the creep coefficient {name} must be a finite number of {unit}, got {value!r}")
-    lo, hi = (bound / scales[unit] for bound in CREEP_RANGE_N)
-    if not lo <= value <= hi:
-        base = name.removesuffix("_mn").removesuffix("_n")
-        other, factor = ("MN", 1e6) if unit == "N" else ("N", 1e-6)
-        hint = ""
-        if CREEP_RANGE_N[0] <= value * scales[other] <= CREEP_RANGE_N[1]:
-            hint = (f"; {value:g} {other} would be {value * factor:g} {unit}"
-                    + (f" (use {base}_mn= where a function takes MN)" if unit == "N" else f" ({name} takes MN)"))
-        raise ValueError(f"the creep coefficient {name} = {value:g} {unit} is outside the physical range "
-                         f"{lo:g}–{hi:g} {unit}{hint}")
-    return float(value) * scales[unit]
+UNITS = {"m": "kg", "J": "kg m²", "k1x": "N/m", "k1y": "N/m", "b": "m", "L": "m", "W": "N", "r0": "m", "f11": "N",
+         "f22": "N", "delta1": "N/m³", "delta2": "N/m⁵"}
+"""The SI unit of each field of ``Parameters``."""
 
 
 @dataclass(frozen=True)
@@ -99,15 +77,12 @@ class Parameters:
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-                raise ValueError(f"parameter {f.name} must be a finite number, got {value!r}")
             if f.name in ("delta1", "delta2"):
-                continue
-            if f.name == "k1x":
-                if value < 0:
-                    raise ValueError(f"stiffness k1x must be >= 0, got {value}")
-            elif value <= 0:
-                raise ValueError(f"parameter {f.name} must be positive (physical), got {value}")
+                real(value, f"parameter {f.name}", UNITS[f.name])
+            elif f.name == "k1x":
+                non_negative(value, "stiffness k1x", UNITS[f.name])
+            else:
+                positive(value, f"parameter {f.name}", UNITS[f.name])
         check_creep_coefficient(self.f11, "f11")
         check_creep_coefficient(self.f22, "f22")
 

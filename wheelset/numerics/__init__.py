@@ -1,1 +1,47 @@
-"""Generic numerics: vector fields, compiled flows, shooting, continuation, normal forms (no railways)."""
+"""Generic numerics: vector fields, compiled flows, shooting, continuation, normal forms (no railways).
+
+The public names, by layer (each module's docstring says the equation or method it implements):
+
+* fields and flows: ``SymbolicVectorField`` (``field``), ``Flow`` (``flow``), the disk cache (``cache``);
+* periodic orbits: ``Shooting``, ``PeriodicOrbit`` (``shooting``), symmetric cycles included;
+* continuation: one loop, ``continuation`` (``palc``), its ``ContinuationSettings`` and ``Predictor``
+  (``settings``), the contract of a problem (``ContinuationProblem``, ``Evaluation``, ``State``:
+  ``problem``) and of an event (``Event``: ``events``), their results (``Branch``, ``Status``, ...:
+  ``results``) and the kinds of special point (``Kind``);
+* branches of cycles: ``PeriodicOrbitProblem``, ``Scales``, ``from_hopf``, ``from_orbits``, ``cycle_at``,
+  branch switching (``cycles``);
+* curves of bifurcations of cycles: ``FoldCurveProblem``, ``FlipCurveProblem`` (``curves``),
+  ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``);
+* equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
+  (``normal_form``, ``periodic_normal_form``);
+* time simulation, by an independent integrator: ``simulate``, ``stepped_ramp`` (``simulation``);
+* errors: ``NumericsError`` and its subclasses (``errors``).
+"""
+from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
+from .cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, from_orbits, switch_at_flip, \
+    switch_at_symmetry_breaking
+from .errors import (ConvergenceError, CorrectorFailure, IntegrationError, NormalFormError, NotSimpleHopfError,
+                     NumericsError, ShootingError, StartError, UnsafeCacheError)
+from .events import Event, ParameterValue
+from .field import SymbolicVectorField, VectorField
+from .flow import Flow
+from .hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
+from .kinds import Kind
+from .palc import continuation
+from .problem import ContinuationProblem, Evaluation, State
+from .progress import ProgressBar
+from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, SpecialCycle, Status
+from .settings import ContinuationSettings, Predictor
+from .shooting import PeriodicOrbit, Shooting
+from .simulation import Ramp, simulate, stepped_ramp
+from .torus import TorusCurveProblem
+from .tracking import track
+
+__all__ = ["Branch", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
+           "CurvePoint", "CurveScales", "CyclePoint", "Evaluation", "Event", "FlipCurveProblem", "Flow",
+           "FoldCurveProblem", "HopfPoint", "IntegrationError", "Kind", "NormalFormError", "NotSimpleHopfError",
+           "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "Predictor", "ProgressBar", "Scales",
+           "Ramp", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State", "Status",
+           "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation", "cycle_at",
+           "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "switch_at_flip",
+           "simulate", "stepped_ramp", "switch_at_symmetry_breaking", "track"]

@@ -22,7 +22,7 @@ from functools import cached_property
 import numpy as np
 from numpy.polynomial.legendre import leggauss
 
-from .field import contract
+from .tensors import contract
 from .flow import Flow
 from .shooting import PeriodicOrbit
 
@@ -56,6 +56,7 @@ def newton_cotes_weights(ncol: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Mesh:
+    """A collocation mesh as MATCONT's: ``ntst`` equal intervals of τ ∈ [0, 1], each with ``ncol`` Gauss points."""
     ntst: int
     ncol: int
 
@@ -66,6 +67,7 @@ class Mesh:
 
     @property
     def width(self) -> float:
+        """The width 1/ntst of each interval in τ."""
         return 1.0 / self.ntst
 
     @property
@@ -75,6 +77,7 @@ class Mesh:
 
     @cached_property
     def bases(self):
+        """The Lagrange basis on an interval's nodes: values and derivatives at its collocation points, and weights."""
         return lagrange_matrices(self.ncol)
 
     @property
@@ -125,6 +128,7 @@ class CollocatedCycle:
 
     @cached_property
     def at_collocation(self) -> np.ndarray:
+        """The cycle's states at the collocation points."""
         return self.mesh.at_collocation(self.nodal)
 
     def linearised(self, field) -> np.ndarray:
@@ -165,6 +169,7 @@ class CollocatedCycle:
                 [field.derivative(x, self.parameters, 3) for x in points])
 
     def rhs_at_collocation(self, field) -> np.ndarray:
+        """f at the collocation points."""
         return np.array([field.rhs(x, self.parameters) for x in self.at_collocation])
 
 

@@ -1,15 +1,17 @@
-"""Branches of periodic orbits in one parameter: shooting as a continuation problem, and its drivers.
+"""Branches of periodic orbits in one parameter: shooting as a continuation problem, its starts and drivers.
 
 ``PeriodicOrbitProblem`` poses the shooting equations of ``shooting`` with
 one free parameter, unknowns ``u = (X, T, p)``, for the loop of ``palc``.
-The drivers start it
+It brings its own events (``events``), its own end condition (an approach
+to a homoclinic orbit, ``homoclinic``) and its starts:
 
-* from a Hopf point (``from_hopf``): cycles of amplitude ``|z|`` exist at
+* at a Hopf point (``start_at_hopf``): cycles of amplitude ``|z|`` exist at
   ``p − p_H ≈ −Re c1 |z|² / d1``, on either side, with period
   ``2π / (ω + Im c1 |z|²)``;
-* from two nearby orbits (``from_orbits``);
-* on the period-2 branch of a flip (``from_period_doubling``), along the
-  flip eigenfunction.
+* through two nearby orbits (``start_at_orbits``);
+* on a branch that crosses another at a known point along a known direction
+  (``start_along``): the period-2 branch of a flip, the asymmetric branch of
+  a symmetry-breaking pitchfork (``switch_at_flip``, ``switch_at_symmetry_breaking``).
 
 A sign test sees an odd number of crossings only, so a step is also halved
 when a multiplier near the unit circle moves by more than
@@ -18,8 +20,6 @@ within one long step would otherwise hide two flips.
 """
 from __future__ import annotations
 
-import math
-import numbers
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -27,18 +27,21 @@ import numpy as np
 
 from . import events as ev
 from . import homoclinic
-from .flow import Flow, IntegrationError
-from .palc import ContinuationSettings, continuation, correct, CorrectorFailure
+from .checks import positive
+from .corrector import correct
+from .errors import RECOVERABLE, CorrectorFailure, IntegrationError, ShootingError, StartError
+from .flow import Flow
+from .kinds import Kind
+from .palc import continuation
 from .problem import ContinuationProblem, Evaluation
 from .results import Branch, CyclePoint, SpecialCycle
-from .shooting import PeriodicOrbit, Shooting, ShootingError, check_symmetry
+from .shooting import PeriodicOrbit, Shooting, check_symmetry
+
+__all__ = ["CycleData", "MAX_MULTIPLIER_JUMP", "PeriodicOrbitProblem", "Scales", "cycle_at", "from_hopf",
+           "from_orbits", "switch_at_flip", "switch_at_symmetry_breaking"]
 
 MAX_MULTIPLIER_JUMP = 0.1
 """Largest accepted change of a Floquet multiplier of modulus ≤ 2 between consecutive points."""
-
-
-class ContinuationError(RuntimeError):
-    """A continuation could not start: says where, and what was tried."""
 
 
 def watched_multipliers(orbit: PeriodicOrbit) -> np.ndarray:
@@ -54,15 +57,29 @@ def multiplier_jump(old: np.ndarray, new: np.ndarray) -> float:
     return float(max(np.min(np.abs(old - m)) for m in near))
 
 
-def arclength_weights(n: int, segments: int, state_scale, period_scale: float, parameter_scale: float) -> np.ndarray:
-    """Diagonal weights of ``(X, T, p)`` in the arclength, from their typical scales."""
-    state_scale = np.broadcast_to(np.asarray(state_scale, dtype=float), (n,))
-    return np.concatenate([np.tile(1 / state_scale ** 2, segments), [1 / period_scale ** 2, 1 / parameter_scale ** 2]])
+def _initial_amplitude(value, component: int) -> float:
+    return positive(value, f"initial_amplitude (of the first cycle from a Hopf point, in the units of state "
+                           f"component {component})")
+
+
+@dataclass(frozen=True)
+class Scales:
+    """The typical sizes of the unknowns, which set the arclength's metric (so that they weigh alike)."""
+
+    state: object
+    """One size per state component (or one for all)."""
+    period: float
+    parameter: float
+
+    def weights(self, n: int, segments: int) -> np.ndarray:
+        """The diagonal metric of ``u = (X, T, p)``: one over each size squared."""
+        state = np.broadcast_to(np.asarray(self.state, dtype=float), (n,))
+        return np.concatenate([np.tile(1 / state ** 2, segments), [1 / self.period ** 2, 1 / self.parameter ** 2]])
 
 
 @dataclass
 class CycleData:
-    """What one evaluation of the shooting equations computed."""
+    """What one evaluation of the shooting equations computed (the ``data`` of its ``Evaluation``)."""
 
     shooting: Shooting
     points: np.ndarray
@@ -72,36 +89,67 @@ class CycleData:
 
     @cached_property
     def orbit(self) -> PeriodicOrbit:
+        """The orbit with its monodromy and multipliers (and half-period map, for a symmetric cycle)."""
         return self.shooting.orbit(self.points, self.period, self.parameters, self.runs)
 
 
 class PeriodicOrbitProblem(ContinuationProblem):
-    """Cycles of ``shooting.flow`` with parameter ``parameter_index`` free; ``u = (X, T, p)``."""
+    """Cycles of ``shooting.flow`` with parameter ``parameter_index`` free; ``u = (X, T, p)``.
 
-    def __init__(self, shooting: Shooting, parameters, parameter_index: int, *, state_scale, period_scale: float,
-                 parameter_scale: float, amplitude_component: int = 0, label=None):
+    ``coefficients`` says whether the normal-form coefficients of located folds and flips are computed;
+    the branch ends where its cycles come within ``homoclinic_distance`` of an equilibrium (``homoclinic``);
+    ``label(u)`` says where a point is, for messages (default: the parameter's value).
+    """
+
+    def __init__(self, shooting: Shooting, parameters, parameter_index: int, scales: Scales, *,
+                 amplitude_component: int = 0, coefficients: bool = True,
+                 homoclinic_distance: float = homoclinic.DISTANCE, label=None, initial_amplitude: float = 1e-5):
         self.shooting, self.flow = shooting, shooting.flow
-        self.label = label
         self.base = np.array(parameters, dtype=float)
         self.parameter_index = int(parameter_index)
         n, m = shooting.dim, shooting.segments
         self.size = n * m + 1
         self.free = (self.size,)
-        self.weights = arclength_weights(n, m, state_scale, period_scale, parameter_scale)
+        self.weights = scales.weights(n, m)
         self.state_scale = np.sqrt(1 / self.weights[:n])
         self.amplitude_component = int(amplitude_component)
+        self.coefficients = bool(coefficients)
+        self.homoclinic = homoclinic.HomoclinicStop(self.flow, self, homoclinic_distance)
+        self.label = label
+        self.initial_amplitude = _initial_amplitude(initial_amplitude, self.amplitude_component)
         self.reference = None
 
+    @classmethod
+    def for_hopf(cls, shooting: Shooting, hopf, initial_amplitude: float = 1e-5, scales: Scales | None = None,
+                 **options) -> "PeriodicOrbitProblem":
+        """The problem for the cycles born at ``hopf``, scaled (unless ``scales`` are given) by its eigenvector,
+        ω and parameter.
+
+        The states are weighed by 100 times the first cycle's size in each component (``initial_amplitude``
+        in component ``amplitude_component``), the period by 2π/ω and the parameter by its value.
+        """
+        component = options.get("amplitude_component", 0)
+        initial_amplitude = _initial_amplitude(initial_amplitude, component)
+        if scales is None:
+            q = hopf.normal_form.q
+            scales = Scales(2 * np.abs(q) / abs(q[component]) * initial_amplitude * 100, 2 * np.pi / hopf.omega,
+                            abs(hopf.parameter) or 1.0)
+        return cls(shooting, hopf.parameters, hopf.parameter_index, scales, initial_amplitude=initial_amplitude,
+                   **options)
+
     def pack(self, orbit: PeriodicOrbit) -> np.ndarray:
+        """The unknowns ``u`` of an orbit."""
         return np.concatenate([orbit.points.ravel(), [orbit.period, orbit.parameters[self.parameter_index]]])
 
     def unpack(self, u):
+        """``(points, period, parameters)`` of the unknowns ``u``."""
         n, m = self.shooting.dim, self.shooting.segments
         p = self.base.copy()
         p[self.parameter_index] = u[-1]
         return u[:n * m].reshape(m, n), float(u[n * m]), p
 
     def evaluate(self, u) -> Evaluation:
+        """The shooting residual and Jacobian in (X, T, p) at ``u``; ``data`` is a ``CycleData`` (rule 3)."""
         points, period, p = self.unpack(u)
         if not np.isfinite(period) or period <= 0:
             raise CorrectorFailure(f"the period went to {period:g}")
@@ -114,20 +162,36 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return Evaluation(np.array(u, dtype=float), residual, jacobian, CycleData(self.shooting, points, period, p, runs))
 
     def residual_norm(self, residual) -> float:
+        """The residual with the states divided by their scales and the phase row by |f| (rule 8)."""
         n, m = self.shooting.dim, self.shooting.segments
         scaled = residual[:n * m] / np.tile(self.state_scale, m)
         f_scale = np.linalg.norm(self.flow.rhs(self.reference, self.base)) if self.reference is not None else 1.0
         return float(np.linalg.norm(np.append(scaled, residual[-1] / (max(f_scale, 1e-300) * self.state_scale.max()))))
 
     def accept(self, u, evaluation) -> None:
+        """The phase condition's anchor moves to the accepted cycle."""
         self.reference = self.unpack(u)[0][0].copy()
 
     def step_change(self, previous, current) -> float:
+        """How far the watched multipliers moved, as a fraction of ``MAX_MULTIPLIER_JUMP`` (rule 9)."""
         return multiplier_jump(watched_multipliers(previous.data.orbit),
                                watched_multipliers(current.data.orbit)) / MAX_MULTIPLIER_JUMP
 
     def orbit(self, evaluation) -> PeriodicOrbit:
+        """The orbit an evaluation computed (``problem.CycleProblem``)."""
         return evaluation.data.orbit
+
+    def events(self) -> tuple:
+        """Folds, flips (for symmetric cycles: pitchforks), tori and branch points."""
+        if self.shooting.symmetry is not None:
+            return (ev.Fold(coefficients=self.coefficients, bordered=True), ev.SymmetryBreaking(),
+                    ev.NeimarkSacker(), ev.BranchPoint())
+        return (ev.Fold(coefficients=self.coefficients), ev.PeriodDoubling(coefficients=self.coefficients),
+                ev.NeimarkSacker(), ev.BranchPoint())
+
+    def stop(self, point, points) -> str | None:
+        """The branch ends where its cycles approach a homoclinic or heteroclinic orbit."""
+        return self.homoclinic(point, points)
 
     def _cycle(self, evaluation, u) -> dict:
         points, period, p = self.unpack(u)
@@ -139,164 +203,145 @@ class PeriodicOrbitProblem(ContinuationProblem):
                     stable=orbit.stable, orbit=orbit)
 
     def point(self, evaluation, u) -> CyclePoint:
+        """The ``results.CyclePoint`` of an accepted ``u`` (rule 4)."""
         return CyclePoint(**self._cycle(evaluation, u))
 
-    def special_point(self, kind, located, coefficient, invariant, message) -> SpecialCycle:
+    def special_point(self, located, kind: Kind, coefficients, message) -> SpecialCycle:
+        """The ``results.SpecialCycle`` of a located event (rule 5)."""
         bracket = (float(located.bracket[0][0]), float(located.bracket[1][0]))
+        coefficient, invariant = coefficients
         return SpecialCycle(**self._cycle(located.state.evaluation, located.state.u), kind=kind,
                             coefficient=coefficient, coefficient_invariant=invariant, converged=located.converged,
                             bracket=bracket, message=message, bracket_values=located.bracket_values)
 
     def describe(self, u) -> str:
+        """The caller's ``label`` of ``u``, or the parameter's value (rule 11)."""
         return self.label(u) if self.label is not None else f"parameter {u[-1]:.8g}"
 
+    def describe_problem(self) -> str:
+        """Which cycles, by how many shooting segments, with which parameter free (rule 12)."""
+        kind = "symmetric cycles over half a period" if self.shooting.symmetry is not None else "cycles"
+        return (f"{kind} of a {self.shooting.dim}-dimensional field by {self.shooting.segments}-segment shooting, "
+                f"parameter {self.flow.field.parameter_names[self.parameter_index]} free")
+
     def evaluation_of(self, orbit: PeriodicOrbit) -> Evaluation:
-        """The evaluation at an orbit already on the branch (no Newton step)."""
-        u = self.pack(orbit)
+        """The evaluation at an orbit already on the branch (no Newton step); its anchor becomes the orbit's point."""
         self.reference = orbit.state.copy()
-        return self.evaluate(u)
+        return self.evaluate(self.pack(orbit))
 
+    def start_at_orbits(self, first: PeriodicOrbit, second: PeriodicOrbit) -> tuple[Evaluation, Evaluation]:
+        """The two starting evaluations of a branch through two nearby orbits."""
+        return self.evaluation_of(first), self.evaluation_of(second)
 
-def cycle_events(coefficients: bool = True, symmetric: bool = False) -> tuple:
-    """The events watched along a branch of cycles (of symmetric cycles: folds, pitchforks, tori; ``events``)."""
-    if symmetric:
-        return (ev.Fold(coefficients=coefficients, bordered=True), ev.SymmetryBreaking(), ev.NeimarkSacker(),
-                ev.BranchPoint())
-    return (ev.Fold(coefficients=coefficients), ev.PeriodDoubling(coefficients=coefficients), ev.NeimarkSacker(),
-            ev.BranchPoint())
+    def start_at_hopf(self, hopf, amplitude: float | None = None) -> tuple[Evaluation, Evaluation]:
+        """The two cycles of amplitudes ``amplitude`` and twice that predicted by ``hopf``'s normal form."""
+        amplitude = self.initial_amplitude if amplitude is None else amplitude
+        if self.shooting.symmetry is not None:
+            check_symmetry(self.flow, self.shooting.symmetry, hopf.parameters)
+            q = hopf.normal_form.q
+            if not np.allclose(self.shooting.symmetry @ q, -q, atol=1e-9):
+                raise ValueError("the Hopf eigenvector q is not odd under the symmetry (S q ≠ −q): the cycles born "
+                                 "here are not symmetric in the sense x(t + T/2) = S x(t)")
+        return self.start_at_orbits(*(self._hopf_cycle(hopf, size) for size in (amplitude, 2 * amplitude)))
 
-
-def from_orbits(flow: Flow, first: PeriodicOrbit, second: PeriodicOrbit, parameter_index: int, parameter_range,
-                *, state_scale, period_scale: float, parameter_scale: float, segments: int = 1,
-                amplitude_component: int = 0, settings: ContinuationSettings | None = None,
-                coefficients: bool = True, stop=None, stop_after: int | None = None, callback=None,
-                progress=None, label=None, symmetry=None, homoclinic_distance: float = homoclinic.DISTANCE) -> Branch:
-    """Continue the branch through two nearby orbits ``first`` → ``second`` (same number of segments).
-
-    ``stop(point)`` may end the branch with a message; ``progress(problem)``
-    makes a ``palc.ProgressBar``; ``label(u)`` says where a point is, for
-    progress and messages (default: the parameter's value).  With
-    ``symmetry = S`` the orbits are symmetric cycles over half a period (``shooting``).
-    The branch also ends, saying so, where its cycles approach a homoclinic or heteroclinic orbit
-    (``homoclinic``: within ``homoclinic_distance`` of an equilibrium, relative to their size).
-    """
-    settings = ContinuationSettings() if settings is None else settings
-    shooting = Shooting(flow, segments, symmetry=symmetry)
-    problem = PeriodicOrbitProblem(shooting, first.parameters, parameter_index, state_scale=state_scale,
-                                   period_scale=period_scale, parameter_scale=parameter_scale,
-                                   amplitude_component=amplitude_component, label=label)
-    lo, hi = parameter_range
-    start = problem.evaluation_of(first)
-    then = problem.evaluation_of(second)
-    if progress is not None:
-        progress = progress(problem)
-    global_stop = homoclinic.HomoclinicStop(flow, problem, homoclinic_distance,
-                                            describe=lambda point: problem.describe(problem.pack(point.orbit)))
-
-    def stops(point):
-        return (stop(point) if stop is not None else None) or global_stop(point)
-
-    return continuation(problem, start, then, settings, cycle_events(coefficients, symmetry is not None),
-                        inside=lambda u: lo <= u[-1] <= hi, stop=stops, stop_after=stop_after, callback=callback,
-                        progress=progress)
-
-
-def first_cycles(flow: Flow, hopf, amplitude: float, amplitude_component: int, segments: int = 1, symmetry=None):
-    """The two cycles of amplitudes ``amplitude`` and ``2·amplitude`` predicted by the Hopf normal form."""
-    shooting = Shooting(flow, segments, symmetry=symmetry)
-    q = hopf.normal_form.q
-
-    def start(size):
-        z = size / (2 * abs(q[amplitude_component]))
-        offset = -hopf.lyapunov * z ** 2 / hopf.transversality
+    def _hopf_cycle(self, hopf, size: float) -> PeriodicOrbit:
+        q, component = hopf.normal_form.q, self.amplitude_component
+        z = size / (2 * abs(q[component]))
         p = np.array(hopf.parameters, dtype=float)
-        p[hopf.parameter_index] = hopf.parameter + offset
+        p[hopf.parameter_index] = hopf.parameter - hopf.lyapunov * z ** 2 / hopf.transversality
         period = 2 * np.pi / (hopf.omega + hopf.c1.imag * z ** 2)
         try:
-            return shooting.correct(hopf.state + 2 * np.real(z * q), period, p)
+            return self.shooting.correct(hopf.state + 2 * np.real(z * q), period, p)
         except (ShootingError, IntegrationError) as err:
-            raise ContinuationError(f"could not start from the Hopf point at parameter {hopf.parameter:.8g} with "
-                                    f"amplitude {size:g}: {err}") from err
+            raise StartError(f"could not start from the Hopf point at parameter {hopf.parameter:.8g} with "
+                             f"amplitude {size:g}: {err}") from err
 
-    return start(amplitude), start(2 * amplitude)
-
-
-def from_hopf(flow: Flow, hopf, parameter_range, *, segments: int = 1, initial_amplitude: float = 1e-5,
-              amplitude_component: int = 0, state_scale=None, parameter_scale: float | None = None,
-              symmetry=None, **options) -> Branch:
-    """Continue the cycles born at ``hopf`` while its parameter stays in ``parameter_range``.
-
-    ``initial_amplitude`` is the first cycle's amplitude in component
-    ``amplitude_component``; ``state_scale`` (per component, default from the
-    Hopf eigenvector) and ``parameter_scale`` (default |p_H|) set the weights
-    of the states and the parameter in the arclength; the period is scaled by
-    2π/ω.  With ``symmetry = S`` (checked: the field must be equivariant, and the Hopf eigenvector odd,
-    ``S q = −q``, so that the cycles born there are symmetric) the cycles are continued over half a period.
-    Further ``options`` are those of ``from_orbits``.
-    """
-    lo, hi = parameter_range
-    if not lo <= hopf.parameter <= hi:
-        raise ValueError(f"the Hopf point ({hopf.parameter:g}) lies outside the range [{lo:g}, {hi:g}]")
-    if isinstance(initial_amplitude, bool) or not isinstance(initial_amplitude, numbers.Real) \
-            or not 0 < initial_amplitude < math.inf:
-        raise ValueError(f"initial_amplitude (of the first cycle, in the units of state component "
-                         f"{amplitude_component}) "
-                         f"must be a positive finite number, got {initial_amplitude!r}")
-    q = hopf.normal_form.q
-    if state_scale is None:
-        state_scale = 2 * np.abs(q) / abs(q[amplitude_component]) * initial_amplitude * 100
-    if parameter_scale is None:
-        parameter_scale = abs(hopf.parameter) or 1.0
-    if symmetry is not None:
-        symmetry = check_symmetry(flow, symmetry, hopf.parameters)
-        if not np.allclose(symmetry @ q, -q, atol=1e-9):
-            raise ValueError("the Hopf eigenvector q is not odd under the symmetry (S q ≠ −q): the cycles born here "
-                             "are not symmetric in the sense x(t + T/2) = S x(t)")
-    first, second = first_cycles(flow, hopf, initial_amplitude, amplitude_component, segments, symmetry)
-    return from_orbits(flow, first, second, hopf.parameter_index, (lo, hi), state_scale=state_scale,
-                       period_scale=2 * np.pi / hopf.omega, parameter_scale=parameter_scale, segments=segments,
-                       amplitude_component=amplitude_component, symmetry=symmetry, **options)
+    def start_along(self, base: PeriodicOrbit, direction: np.ndarray, amplitude: float, where: str):
+        """A branch through ``base`` along ``direction`` (unknowns' space): ``base``'s evaluation and a corrected
+        point at ``amplitude`` along it (in the state's units, as measured by its most heavily weighted
+        component), retried shorter: how far Newton reaches the new branch depends on where on the cycle the
+        section lies."""
+        n = self.shooting.dim
+        u0 = self.evaluation_of(base).u
+        direction = direction / np.sqrt(direction @ (self.weights * direction))
+        tried = []
+        for size in amplitude / 2.0 ** np.arange(5):
+            h = size * np.sqrt(self.weights[:n].max())
+            try:
+                u, evaluation, _ = correct(self, u0 + h * direction, direction, 1e-9, 20)
+                break
+            except RECOVERABLE as err:
+                tried.append(f"{size:.3g}: {err}")
+        else:
+            raise StartError(f"could not step onto the new branch at {where}; first steps tried "
+                             f"(amplitude: outcome): {'; '.join(tried)}")
+        second = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
+        return self.start_at_orbits(base, second)
 
 
-def from_period_doubling(flow: Flow, pd: SpecialCycle, parameter_index: int, parameter_range, *, state_scale,
-                         parameter_scale: float, amplitude: float, segments: int = 1, **options) -> Branch:
-    """The period-2 branch born at the flip ``pd``: start from the doubled orbit along the flip eigenfunction."""
+def from_orbits(problem: PeriodicOrbitProblem, first: PeriodicOrbit, second: PeriodicOrbit, settings=None,
+                **loop) -> Branch:
+    """Continue ``problem``'s branch through two nearby orbits (``loop``: ``palc.continuation``'s keywords)."""
+    return continuation(problem, *problem.start_at_orbits(first, second), settings, **loop)
+
+
+def from_hopf(problem: PeriodicOrbitProblem, hopf, settings=None, **loop) -> Branch:
+    """Continue the cycles born at ``hopf`` (``problem`` from ``PeriodicOrbitProblem.for_hopf``)."""
+    lo_hi = settings.bounds[0] if settings is not None and settings.bounds else None
+    if lo_hi is not None and not lo_hi[0] <= hopf.parameter <= lo_hi[1]:
+        raise ValueError(f"the Hopf point ({hopf.parameter:g}) lies outside the range [{lo_hi[0]:g}, {lo_hi[1]:g}]")
+    return continuation(problem, *problem.start_at_hopf(hopf), settings, **loop)
+
+
+def _sampled(flow: Flow, orbit: PeriodicOrbit, vector, duration: float, segments: int):
+    """The orbit's state and ``vector``'s image under the flow at the starts of ``segments`` equal segments."""
+    base, images = [], []
+    for t in np.arange(segments) * duration / segments:
+        run = flow.run(orbit.state, t, orbit.parameters, direction=vector)
+        base.append(run.x)
+        images.append(run.z1)
+    return np.array(base), np.array(images)
+
+
+def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index: int, scales: Scales, amplitude: float,
+                   segments: int = 1, **options):
+    """The period-2 branch born at the flip ``pd``: ``(problem, first, second)``, from the doubled orbit along
+    the flip eigenfunction (``scales.period`` is ignored: the doubled period sets it)."""
     orbit = pd.orbit
     values, vectors = np.linalg.eig(orbit.monodromy)
     v0 = np.real(vectors[:, int(np.argmin(np.abs(values + 1)))])
     v0 /= np.abs(v0).max()
     doubled_period = 2 * orbit.period
-    base, direction = [], []
-    for t in np.arange(segments) * doubled_period / segments:
-        run = flow.run(orbit.state, t, orbit.parameters, direction=v0)
-        base.append(run.x)
-        direction.append(run.z1)
     shooting = Shooting(flow, segments)
-    doubled = shooting.orbit(np.array(base), doubled_period, orbit.parameters)
-    problem = PeriodicOrbitProblem(shooting, orbit.parameters, parameter_index, state_scale=state_scale,
-                                   period_scale=doubled_period, parameter_scale=parameter_scale,
-                                   amplitude_component=options.get("amplitude_component", 0))
-    problem.reference = doubled.state.copy()
-    n = flow.dim
-    direction = np.concatenate([np.array(direction).ravel(), [0.0, 0.0]])
-    direction /= np.sqrt(direction @ (problem.weights * direction))
-    u0 = problem.pack(doubled)
-    # The period-2 branch leaves the flip quadratically in the parameter; how far Newton reaches it
-    # depends on where on the cycle the section lies, so a first step too long is retried shorter.
-    tried = []
-    for size in amplitude / 2.0 ** np.arange(5):
-        h = size / np.abs(v0).max() * np.sqrt(problem.weights[:n].max())
-        try:
-            u, evaluation, _ = correct(problem, u0 + h * direction, direction, 1e-9, 20)
-            break
-        except (CorrectorFailure, np.linalg.LinAlgError) as err:
-            tried.append(f"{size:.3g}: {err}")
-    else:
-        raise ContinuationError(f"could not step onto the period-2 branch at parameter {pd.parameter:.8g}; "
-                                f"first steps tried (amplitude: outcome): {'; '.join(tried)}")
-    second = Shooting(flow, segments).orbit(*problem.unpack(u), evaluation.data.runs)
-    return from_orbits(flow, doubled, second, parameter_index, parameter_range, state_scale=state_scale,
-                       period_scale=doubled_period, parameter_scale=parameter_scale, segments=segments, **options)
+    base, images = _sampled(flow, orbit, v0, doubled_period, segments)
+    doubled = shooting.orbit(base, doubled_period, orbit.parameters)
+    problem = PeriodicOrbitProblem(shooting, orbit.parameters, parameter_index,
+                                   Scales(scales.state, doubled_period, scales.parameter), **options)
+    direction = np.concatenate([images.ravel(), [0.0, 0.0]])
+    return (problem, *problem.start_along(doubled, direction, amplitude, f"the flip at parameter {pd.parameter:.8g}"))
+
+
+def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: int, scales: Scales,
+                                amplitude: float, segments: int = 1, **options):
+    """The asymmetric branch born at the pitchfork ``sbp`` of symmetric cycles: ``(problem, first, second)``.
+
+    At the pitchfork the half-period map H has an eigenvector v for −1, so M = H² has v for +1 besides the
+    trivial f: the asymmetric cycles leave the symmetric one along v, continued over whole periods (no symmetry).
+    """
+    orbit = sbp.orbit
+    if orbit.half_map is None:
+        raise ValueError("a symmetry-breaking pitchfork needs a symmetric cycle (one with a half-period map)")
+    values, vectors = np.linalg.eig(orbit.half_map)
+    v0 = np.real(vectors[:, int(np.argmin(np.abs(values + 1)))])
+    v0 /= np.abs(v0).max()
+    shooting = Shooting(flow, segments)
+    base, images = _sampled(flow, orbit, v0, orbit.period, segments)
+    whole = shooting.orbit(base, orbit.period, orbit.parameters)
+    problem = PeriodicOrbitProblem(shooting, orbit.parameters, parameter_index, Scales(scales.state, orbit.period,
+                                                                                      scales.parameter), **options)
+    direction = np.concatenate([images.ravel(), [0.0, 0.0]])
+    where = f"the pitchfork at parameter {sbp.parameter:.8g}"
+    return (problem, *problem.start_along(whole, direction, amplitude, where))
 
 
 def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: int, segments: int | None = None,

@@ -3,9 +3,10 @@
 ``Flow(field).run(x0, T, p, ...)`` integrates ``x' = f(x, p)`` over ``[0, T]``
 together with whichever variational blocks are asked for (the monodromy
 matrix, sensitivities to any chosen parameters, the first and second
-variation along one direction), by the compiled DOP853 integrator that
-``codegen`` generates for the field.  Derivatives of the flow therefore come
-from variational equations, never from finite differences.
+variation along one direction), by the compiled integrator that ``codegen``
+generates for the field (``integrator``: Dormand–Prince 8(5,3)).
+Derivatives of the flow therefore come from variational equations, never
+from finite differences.
 """
 from __future__ import annotations
 
@@ -13,9 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import non_negative, vector
+from .errors import IntegrationError
 
-class IntegrationError(RuntimeError):
-    """The compiled integrator gave up (too many steps, or the step size underflowed)."""
+__all__ = ["Flow", "FlowResult"]
 
 
 @dataclass(frozen=True)
@@ -37,27 +39,78 @@ class FlowResult:
     energy: float | None
     """∫₀ᵀ |φ_x v|² dt."""
     steps: int
+    """Accepted steps of the integrator."""
     peak: float | None
     """Largest |x_c| along the way for the tracked component (cubic Hermite estimate)."""
     peak_time: float | None
+    """When the peak was reached."""
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """Where each block of the augmented state starts, for n states, k sensitivities and the chosen blocks."""
+
+    n: int
+    monodromy: bool
+    sensitivities: int
+    direction: bool
+
+    @property
+    def size(self) -> int:
+        return self.n * (1 + self.n * self.monodromy + self.sensitivities) + (2 * self.n + 1) * self.direction
+
+    def initial(self, x0, direction) -> np.ndarray:
+        n, y = self.n, np.zeros(self.size)
+        y[:n] = x0
+        offset = n
+        if self.monodromy:
+            y[offset:offset + n * n] = np.eye(n).ravel()
+            offset += n * n
+        offset += n * self.sensitivities
+        if self.direction:
+            y[offset:offset + n] = direction
+        return y
+
+    def split(self, y):
+        """(x, monodromy, sensitivity, z1, z2, energy) of an augmented state."""
+        n, offset = self.n, self.n
+        M = S = z1 = z2 = energy = None
+        if self.monodromy:
+            M = y[offset:offset + n * n].reshape(n, n).copy()
+            offset += n * n
+        if self.sensitivities:
+            S = y[offset:offset + n * self.sensitivities].reshape(self.sensitivities, n).T.copy()
+            offset += n * self.sensitivities
+        if self.direction:
+            z1, z2 = y[offset:offset + n].copy(), y[offset + n:offset + 2 * n].copy()
+            energy = float(y[offset + 2 * n])
+        return y[:n].copy(), M, S, z1, z2, energy
 
 
 class Flow:
-    """The compiled flow of a ``SymbolicVectorField``."""
+    """The compiled flow of a ``SymbolicVectorField``.
+
+    ``integrations`` and ``steps`` count what it has done (for the counters of a continuation).
+    """
 
     def __init__(self, field):
         self.field = field
         self.compiled = field.compiled
         self.dim = field.dim
         self.npar = len(field.parameters)
+        self.integrations = 0
+        self.steps = 0
 
     def rhs(self, x, p) -> np.ndarray:
+        """``f(x, p)``."""
         return self.compiled.rhs(x, p)
 
     def jacobian(self, x, p) -> np.ndarray:
+        """``f_x(x, p)``."""
         return self.compiled.jacobian(x, p)
 
     def second_form(self, x, p, u, w) -> np.ndarray:
+        """``D²f(x, p)[u, w]`` for real vectors."""
         return self.compiled.second_form(x, p, u, w)
 
     def run(self, x0, duration: float, p, *, monodromy: bool = False, sensitivities=(), direction=None,
@@ -71,48 +124,23 @@ class Flow:
         |x_track| along the way.  Raises ``IntegrationError`` if the
         integrator gives up.
         """
-        n = self.dim
-        duration = float(duration)
-        if not np.isfinite(duration) or duration < 0:
-            raise ValueError(f"the integration time must be a finite number ≥ 0, got {duration!r}")
+        duration = non_negative(duration, "the integration time (duration)")
         ks = np.asarray(sensitivities, dtype=np.int64).reshape(-1)
         if ks.size and (ks.min() < 0 or ks.max() >= self.npar):
             raise ValueError(f"sensitivity indices {ks.tolist()} outside 0..{self.npar - 1}")
-        x0 = np.asarray(x0, dtype=float)
-        if x0.shape != (n,):
-            raise ValueError(f"x0 must have shape ({n},), got {x0.shape}")
-        nk = ks.size
-        with_direction = direction is not None
-        size = n + (n * n if monodromy else 0) + n * nk + ((2 * n + 1) if with_direction else 0)
-        y = np.zeros(size)
-        y[:n] = x0
-        offset = n
-        if monodromy:
-            y[offset:offset + n * n] = np.eye(n).ravel()
-            offset += n * n
-        offset += n * nk
-        if with_direction:
-            y[offset:offset + n] = np.asarray(direction, dtype=float)
-        component = -1 if track is None else int(track)
+        x0 = vector(x0, self.dim, "x0")
+        layout = _Layout(self.dim, bool(monodromy), int(ks.size), direction is not None)
+        start = layout.initial(x0, None if direction is None else np.asarray(direction, dtype=float))
         out, steps, ok, peak, peak_time = self.compiled.integrate(
-            y, duration, np.asarray(p, dtype=float), ks, bool(monodromy), with_direction, component,
-            float(rtol), float(atol), int(max_steps))
+            start, duration, np.asarray(p, dtype=float), ks, layout.monodromy, layout.direction,
+            -1 if track is None else int(track), float(rtol), float(atol), int(max_steps))
+        self.integrations += 1
+        self.steps += int(steps)
         if not ok:
             raise IntegrationError(f"integration over a time {duration:g} from {x0} failed after {steps} "
                                    f"steps (step limit {max_steps} or step-size underflow): the flow is too stiff "
                                    "or blows up there")
-        x = out[:n].copy()
-        offset = n
-        M = None
-        if monodromy:
-            M = out[offset:offset + n * n].reshape(n, n).copy()
-            offset += n * n
-        S = out[offset:offset + n * nk].reshape(nk, n).T.copy() if nk else None
-        offset += n * nk
-        z1 = z2 = energy = None
-        if with_direction:
-            z1, z2 = out[offset:offset + n].copy(), out[offset + n:offset + 2 * n].copy()
-            energy = float(out[offset + 2 * n])
+        x, M, S, z1, z2, energy = layout.split(out)
+        tracked = track is not None
         return FlowResult(x, self.rhs(x, p), M, S, z1, z2, energy, int(steps),
-                          float(peak) if track is not None else None,
-                          float(peak_time) if track is not None else None)
+                          float(peak) if tracked else None, float(peak_time) if tracked else None)

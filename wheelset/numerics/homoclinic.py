@@ -25,6 +25,8 @@ import numpy as np
 from .flow import Flow
 from .shooting import PeriodicOrbit
 
+__all__ = ["Approach", "HomoclinicStop", "approach", "equilibrium_near"]
+
 DISTANCE = 4e-3
 """Default relative distance below which a cycle is taken to approach a homoclinic or heteroclinic orbit."""
 GROWTH = 1.5
@@ -84,26 +86,26 @@ def approach(flow: Flow, orbit: PeriodicOrbit, span: float, weights) -> Approach
 
 
 class HomoclinicStop:
-    """A stop condition for a branch of cycles: ends it, saying why, once its cycles approach an equilibrium."""
+    """The end condition of a branch of cycles (``problem``'s ``stop``): once its cycles approach an
+    equilibrium, it says so; it keeps no state (the first cycle of the side is ``points[0]``)."""
 
-    def __init__(self, flow: Flow, problem, distance: float = DISTANCE, growth: float = GROWTH, describe=None):
+    def __init__(self, flow: Flow, problem, distance: float = DISTANCE, growth: float = GROWTH):
         self.flow, self.problem = flow, problem
         self.distance, self.growth = distance, growth
-        self.describe = describe
-        self.first_period = None
 
-    def __call__(self, point) -> str | None:
-        if self.first_period is None:
-            self.first_period = point.period
-        if point.period < self.growth * self.first_period:
+    def __call__(self, point, points) -> str | None:
+        """A message if ``point`` is close to a homoclinic or heteroclinic orbit, else None."""
+        first_period = points[0].period
+        if point.period < self.growth * first_period:
             return None
         found = approach(self.flow, point.orbit, self.problem.shooting.span(point.period),
                          self.problem.weights[:self.flow.dim])
         if found is None or found.distance >= self.distance:
             return None
-        where = self.describe(point) if self.describe else f"parameter {point.parameter:.8g}"
+        where = self.problem.describe(self.problem.pack(point.orbit))
         unstable = ", ".join(f"{mu:.4g}" for mu in found.eigenvalues if mu.real > 0)
+        state = np.array2string(found.equilibrium, precision=6)
         return (f"the cycles approach a homoclinic or heteroclinic orbit at {where}: the period has grown to "
-                f"{point.period:.6g} ({point.period / self.first_period:.2f} × the first cycle's) and the cycle passes "
-                f"within {found.distance:.1e} of its size of the equilibrium x* = {np.array2string(found.equilibrium, precision=6)}"
+                f"{point.period:.6g} ({point.period / first_period:.2f} × the first cycle's) and the cycle passes "
+                f"within {found.distance:.1e} of its size of the equilibrium x* = {state}"
                 f" (unstable eigenvalues {unstable or 'none'})")

@@ -1,7 +1,8 @@
 """Locating Hopf points of an equilibrium along one parameter (generic).
 
-The equilibrium is given and must stay an equilibrium as the parameter moves
-(as the trivial solution ``x = 0`` of the wheelset does, §3).  The Hopf point
+The equilibrium is given at one end of a parameter interval and followed
+through it by Newton's method (the wheelset's trivial solution ``x = 0``
+stays put, §3; a Rössler equilibrium moves).  The Hopf point
 is the root of the leading real part of the spectrum of ``f_x`` (Proposition 1
 of the paper: case 2), found by bracketing and Brent's method, so it does not
 rely on any closed form.  Its normal form comes from ``normal_form`` and the
@@ -16,19 +17,17 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from .field import VectorField, contract
-from .normal_form import HopfNormalForm, NotSimpleHopfError, first_lyapunov_coefficient
+from .checks import interval, whole
+from .errors import ConvergenceError, NoCrossingError, NotSimpleHopfError
+from .field import VectorField
+from .normal_form import HopfNormalForm, first_lyapunov_coefficient
+from .tensors import contract
 
 
-class NoCrossingError(ValueError):
-    """No eigenvalue crosses the imaginary axis in the bracket; ``values`` are the leading real parts at its ends."""
-
-    def __init__(self, message: str, values):
-        super().__init__(message)
-        self.values = values
+__all__ = ["HopfPoint", "follow_equilibrium", "hopf_point_at", "leading_real_part", "locate_hopf", "with_parameter"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class HopfPoint:
     """A Hopf point of an equilibrium, with its normal form.
 
@@ -44,14 +43,17 @@ class HopfPoint:
 
     @property
     def parameter(self) -> float:
+        """The varied parameter's value at the point."""
         return float(self.parameters[self.parameter_index])
 
     @property
     def omega(self) -> float:
+        """ω: the eigenvalues on the axis are ±iω."""
         return self.normal_form.omega
 
     @property
     def c1(self) -> complex:
+        """The first Lyapunov coefficient c1 (complex) of the normal form, ⟨q, q⟩ = 1."""
         return self.normal_form.c1
 
     @property
@@ -64,8 +66,17 @@ class HopfPoint:
         """``Re c1 / ω``, Kuznetsov's textbook convention."""
         return self.normal_form.lyapunov_kuznetsov
 
+    def where(self) -> str:
+        """Where the point lies, for summaries (the edge says it in its units)."""
+        return f"parameter {self.parameter:.8g}"
+
+    def __repr__(self) -> str:
+        kind = "supercritical" if self.supercritical else "subcritical"
+        return f"HopfPoint({self.where()}, ω = {self.omega:.6g}, Re c1 = {self.lyapunov:.6g}, {kind})"
+
     @property
     def supercritical(self) -> bool:
+        """Re c1 < 0: the cycles born here are stable and exist past the point."""
         return self.lyapunov < 0
 
 
@@ -101,30 +112,57 @@ def hopf_point_at(field: VectorField, state, parameters, index: int, rtol: float
     return HopfPoint(state, parameters, index, normal_form, d1)
 
 
+def follow_equilibrium(field: VectorField, state, parameters, tolerance: float = 1e-13,
+                       max_iterations: int = 20) -> np.ndarray:
+    """The equilibrium ``f(x, parameters) = 0`` nearest ``state``, by Newton's method.
+
+    Raises ``ConvergenceError`` if Newton does not converge (a fold of equilibria, or a step too long).
+    """
+    x = np.array(state, dtype=float)
+    for _ in range(max_iterations):
+        f = field.rhs(x, parameters)
+        if not np.any(f):
+            return x
+        try:
+            dx = np.linalg.solve(field.jacobian(x, parameters), -f)
+        except np.linalg.LinAlgError:
+            # A zero eigenvalue (a real crossing, a fold of equilibria): the least-squares step.
+            dx = np.linalg.lstsq(field.jacobian(x, parameters), -f, rcond=None)[0]
+        x += dx
+        if np.linalg.norm(dx) <= tolerance * max(1.0, np.linalg.norm(x)):
+            return x
+    raise ConvergenceError(f"Newton's method found no equilibrium near {np.asarray(state)} at parameters "
+                           f"{np.asarray(parameters)} in {max_iterations} iterations")
+
+
 def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
                 samples: int = 400, xtol: float = 1e-12) -> HopfPoint:
-    """The first Hopf point of ``state`` as ``parameters[index]`` runs over ``bracket``.
+    """The first Hopf point of the equilibrium ``state`` as ``parameters[index]`` runs over ``bracket``.
 
-    The bracket is scanned on ``samples`` points for the first sign change of
-    the leading real part, which Brent's method then refines.  Raises
-    ``ValueError`` if ``state`` is not an equilibrium, if the spectrum does not
-    cross the imaginary axis in the bracket, and ``NotSimpleHopfError`` if
-    the crossing is not a simple Hopf point (e.g. a real eigenvalue crossing).
+    ``state`` must be an equilibrium at the bracket's lower end; it is followed through the bracket by Newton's
+    method (``follow_equilibrium``), so it may move with the parameter.  The bracket is scanned on ``samples``
+    points for the first sign change of the leading real part, which Brent's method then refines.  Raises
+    ``ValueError`` if ``state`` is not an equilibrium there, ``NoCrossingError`` (a ``ValueError``) if the
+    spectrum does not cross the imaginary axis in the bracket, and ``NotSimpleHopfError`` if the crossing is not
+    a simple Hopf point (e.g. a real eigenvalue crossing).
     """
     state = np.asarray(state, dtype=float)
-    lo, hi = (float(b) for b in bracket)
-    if not lo < hi:
-        raise ValueError(f"bracket must be increasing, got {bracket}")
-    for value in (lo, hi):
-        residual = np.linalg.norm(field.rhs(state, with_parameter(parameters, index, value)))
-        if residual > 1e-10 * max(1.0, np.linalg.norm(state)):
-            raise ValueError(f"the state is not an equilibrium at parameter {value:g} (|f| = {residual:.3g})")
-
-    def g(value):
-        return leading_real_part(field, state, with_parameter(parameters, index, value))
-
+    lo, hi = interval(bracket, "bracket")
+    whole(samples, "samples", minimum=2)
+    residual = np.linalg.norm(field.rhs(state, with_parameter(parameters, index, lo)))
+    if residual > 1e-10 * max(1.0, np.linalg.norm(state)):
+        raise ValueError(f"the state is not an equilibrium at parameter {lo:g}, the bracket's lower end "
+                         f"(|f| = {residual:.3g})")
     grid = np.linspace(lo, hi, samples)
-    values = np.array([g(s) for s in grid])
+    states = [follow_equilibrium(field, state, with_parameter(parameters, index, lo))]
+    for value in grid[1:]:
+        states.append(follow_equilibrium(field, states[-1], with_parameter(parameters, index, value)))
+
+    def g(value, near):
+        p = with_parameter(parameters, index, value)
+        return leading_real_part(field, follow_equilibrium(field, near, p), p)
+
+    values = np.array([leading_real_part(field, x, with_parameter(parameters, index, v)) for x, v in zip(states, grid)])
     crossings = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
     if len(crossings) == 0:
         raise NoCrossingError(
@@ -132,9 +170,10 @@ def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
             f"(leading real part from {values[0]:.4g} to {values[-1]:.4g}); widen the bracket",
             (values[0], values[-1]))
     k = crossings[0]
-    root = brentq(g, grid[k], grid[k + 1], xtol=xtol * max(1.0, abs(grid[k])), rtol=4 * np.finfo(float).eps)
+    root = brentq(g, grid[k], grid[k + 1], args=(states[k],), xtol=xtol * max(1.0, abs(grid[k])),
+                  rtol=4 * np.finfo(float).eps)
     point = with_parameter(parameters, index, root)
     try:
-        return hopf_point_at(field, state, point, index)
+        return hopf_point_at(field, follow_equilibrium(field, states[k], point), point, index)
     except NotSimpleHopfError as err:
         raise NotSimpleHopfError(f"at parameter {root:.10g}: {err}") from err

@@ -74,6 +74,9 @@ def _collocated(flow: Flow, orbit: PeriodicOrbit, mesh: Mesh):
 
 @dataclass(frozen=True)
 class PeriodDoublingAsMatcont:
+    """MATCONT's PD coefficient at a flip, as ``nf_PD`` computes it, with the intended value and the factor between
+    them.
+    """
     printed: float
     """The value ``nf_PD`` returns (what the paper prints)."""
     intended: float

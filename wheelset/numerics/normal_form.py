@@ -26,9 +26,10 @@ from typing import Callable
 
 import numpy as np
 
+from .errors import NotSimpleHopfError
 
-class NotSimpleHopfError(ValueError):
-    """The linearisation is not that of a simple Hopf point."""
+
+__all__ = ["HopfNormalForm", "critical_eigenvectors", "first_lyapunov_coefficient", "second_lyapunov_coefficient"]
 
 
 @dataclass(frozen=True)

@@ -48,12 +48,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import NormalFormError
 from .flow import Flow
 from .shooting import PeriodicOrbit
 
-
-class NormalFormError(RuntimeError):
-    """A normal-form coefficient could not be computed (e.g. the return time did not converge)."""
+__all__ = ["FlipCoefficients", "PoincareMap", "cusp_coefficient", "flip_coefficients", "fold_coefficient"]
 
 
 @dataclass(frozen=True)
@@ -67,9 +66,11 @@ class PoincareMap:
 
     @property
     def normal(self) -> np.ndarray:
+        """The hyperplane's normal: f at the section point."""
         return self.flow.rhs(self.orbit.state, self.orbit.parameters)
 
     def projector(self, f_end) -> np.ndarray:
+        """The projection along f(φ) onto the hyperplane ⟂ the normal (maps a variation of the end point to one on Σ)."""
         n = self.normal
         return np.eye(len(n)) - np.outer(f_end, n) / (n @ f_end)
 
@@ -177,6 +178,7 @@ def cusp_coefficient(flow: Flow, orbit: PeriodicOrbit) -> float:
 
 @dataclass(frozen=True)
 class FlipCoefficients:
+    """The flip coefficient of a cycle in three normalisations (of the map, and of the flow in τ and in t)."""
     map_coefficient: float
     """c_map of the Poincaré map x ↦ −x + c_map x³, x the unit coordinate along v at the section point
     (it depends on where on the cycle the section is)."""

@@ -1,32 +1,70 @@
-"""Result types of continuation: points, special points and branches, with a status (no units).
+"""Result types of continuation: points, special points and branches, each with a status (no units here).
 
-Modelled on ``scipy.integrate.solve_ivp``'s result: a ``Branch`` says why it
-ended in ``status`` (an integer) and ``message`` (a sentence saying where and
-what was tried), and ``success`` is ``status >= 0``.  Special points carry
-``converged`` and the ``bracket`` their location ended in, so that a location
-that failed is reported, never raised.
+Modelled on ``scipy.integrate.solve_ivp``'s result and BifurcationKit's
+``ContResult``: a ``Branch`` says why it ended in ``status`` (a ``Status``)
+and ``message`` (a sentence saying where and what was tried), keeps the
+settings it ran with, a description of its problem and counters of the work
+done, and knows where on it each special point lies (``SpecialCycle.index``).
+Special points carry ``converged`` and the ``bracket`` their location ended
+in, so that a location that failed is reported, never raised.  Each result
+prints as a one-line summary; the arrays stay in its attributes.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from enum import Enum
 
 import numpy as np
 
+from .kinds import Kind
 from .shooting import PeriodicOrbit
 
-STATUS_LEFT_DOMAIN = 0
-"""The branch left the parameter range (or box) it was asked to cover."""
-STATUS_MAX_POINTS = 1
-"""The branch reached the number of points it was allowed."""
-STATUS_STOPPED = 2
-"""A stop condition asked for the end (``stop_after`` special points, an amplitude limit, ...)."""
-STATUS_CLOSED = 3
-"""The curve came back to its first point: a closed loop."""
-STATUS_FAILED = -1
-"""The corrector failed with every step down to the minimum: see ``message``."""
+__all__ = ["Branch", "Counts", "CurvePoint", "CyclePoint", "End", "Special", "SpecialCurvePoint", "SpecialCycle",
+           "Status", "recast"]
 
-STATUS_NAMES = {STATUS_LEFT_DOMAIN: "left the domain", STATUS_MAX_POINTS: "max points", STATUS_STOPPED: "stopped",
-                STATUS_CLOSED: "closed", STATUS_FAILED: "failed"}
+
+class Status(Enum):
+    """Why a branch (or one side of a curve) ended."""
+
+    LEFT_DOMAIN = "left the domain"
+    """It left the box of its free parameters (``ContinuationSettings.bounds``)."""
+    MAX_POINTS = "max points"
+    """It reached the number of points it was allowed."""
+    STOPPED = "stopped"
+    """A stop condition ended it and said why (``stop_after``, an amplitude limit, a homoclinic approach, ...)."""
+    CLOSED = "closed"
+    """The curve came back to its first point: a closed loop."""
+    COMPLETED = "completed"
+    """A sampled curve covered its whole range (nothing was continued)."""
+    FAILED = "failed"
+    """The corrector failed with every step down to the minimum: see the message."""
+
+    @property
+    def success(self) -> bool:
+        """False only for ``FAILED``."""
+        return self is not Status.FAILED
+
+
+@dataclass(frozen=True)
+class Counts:
+    """The work a continuation did."""
+
+    evaluations: int = 0
+    """Calls of ``problem.evaluate``."""
+    newton_iterations: int = 0
+    rejected_steps: int = 0
+    """Steps retried shorter (corrector failures, turns, multiplier jumps)."""
+    locations: int = 0
+    integrations: int = 0
+    """Integrations of the flow (for problems that integrate one), and their accepted steps."""
+    integration_steps: int = 0
+
+    def __add__(self, other: "Counts") -> "Counts":
+        return Counts(*(getattr(self, f.name) + getattr(other, f.name) for f in fields(self)))
+
+
+def _short(value) -> str:
+    return "—" if value is None else f"{value:.6g}"
 
 
 @dataclass(frozen=True)
@@ -38,7 +76,7 @@ class CyclePoint:
     period: float
     amplitude: float
     """max |x_c| along the orbit, for the problem's amplitude component."""
-    multipliers: np.ndarray
+    multipliers: np.ndarray = field(repr=False)
     """Floquet multipliers, from the monodromy of the corrector's last evaluation: within about
     1e3 Newton tolerances of the cycle, so accurate to about 1e-6 of the spectral radius on a
     branch point, and to rounding at a located special point (whose corrector runs to the end)."""
@@ -50,26 +88,46 @@ class CyclePoint:
         """The full parameter vector of the orbit."""
         return self.orbit.parameters
 
+    def where(self) -> str:
+        """Where the point lies, for summaries (the edge says it in its units)."""
+        return f"parameter {self.parameter:.8g}"
 
-@dataclass(frozen=True)
-class SpecialCycle(CyclePoint):
-    """A located bifurcation of cycles on a one-parameter branch."""
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}({self.where()}, period {self.period:.6g}, amplitude {self.amplitude:.4g}, "
+                f"{'stable' if self.stable else 'unstable'})")
 
-    kind: str = ""
-    """"LPC" (fold), "PD" (flip), "NS" (Neimark–Sacker) or "BP" (branch point)."""
+
+@dataclass(frozen=True, repr=False)
+class Special:
+    """What a located special point carries besides the point itself (the base of ``SpecialCycle`` and
+    ``SpecialCurvePoint``)."""
+
+    kind: Kind = Kind.BP
     coefficient: float | None = None
     """The normal-form coefficient in MATCONT's normalisation (LPC: b; PD: c with ∫₀¹|v|²dτ = 1; see
-    ``periodic_normal_form`` for how MATCONT's printed PD value differs)."""
+    ``periodic_normal_form`` for how MATCONT's printed PD value differs; CPC: c)."""
     coefficient_invariant: float | None = None
     """The coefficient free of conventions where one exists (LPC: b again, which is invariant), else the
     most invariant form (PD: c with ∫₀ᵀ|v|²dt = 1, independent of phase and time scale)."""
     converged: bool = True
     """Whether the location converged; if not, the point is the best estimate inside ``bracket``."""
-    bracket: tuple[float, float] = (np.nan, np.nan)
-    """Continued-parameter values at the two ends of the final bracket of the location."""
+    bracket: tuple = ()
+    """The free parameters at the two ends of the location's final bracket: one value per end on a branch in
+    one parameter, a pair per end on a curve in two."""
     message: str = ""
     bracket_values: tuple[float, float] = (np.nan, np.nan)
     """The event's test function at the two ends of the final bracket (opposite signs, or one of them 0)."""
+    index: int = -1
+    """Where on its branch it lies: between ``branch.points[index − 1]`` and ``branch.points[index]``."""
+
+    def __repr__(self) -> str:
+        state = "converged" if self.converged else "NOT converged"
+        return f"{type(self).__name__}({self.kind} at {self.where()}, {state}, coefficient {_short(self.coefficient)})"
+
+
+@dataclass(frozen=True, repr=False)
+class SpecialCycle(Special, CyclePoint):
+    """A located bifurcation of cycles on a one-parameter branch."""
 
 
 @dataclass(frozen=True)
@@ -80,22 +138,18 @@ class CurvePoint:
     """Values of the two free parameters."""
     period: float
     amplitude: float
-    multipliers: np.ndarray
+    multipliers: np.ndarray = field(repr=False)
     orbit: PeriodicOrbit | None = field(repr=False)
     extra: float | None = None
-    """The curve's own extra unknown, if any (NS: cos θ of the critical pair e^{±iθ}; Hopf: ω)."""
+    """The curve's own extra unknown, if any (NS: cos θ of the critical pair e^{±iθ})."""
     critical: int | None = None
     """How many multipliers the curve's defining condition puts on the unit circle, the trivial one
     included (fold and flip: 2, torus: 3); ``stable`` needs it."""
 
     @property
     def parameters(self) -> np.ndarray:
+        """The full parameter vector."""
         return self.orbit.parameters if self.orbit is not None else np.asarray(self.free)
-
-    @property
-    def parameter(self) -> tuple[float, float]:
-        """The two free parameters' values (the one-parameter ``CyclePoint.parameter``, now a pair)."""
-        return float(self.free[0]), float(self.free[1])
 
     @property
     def stable(self) -> bool:
@@ -109,35 +163,67 @@ class CurvePoint:
         others = sorted(np.asarray(self.multipliers), key=lambda mu: abs(abs(mu) - 1.0))[self.critical:]
         return bool(all(abs(mu) < 1.0 for mu in others))
 
+    def where(self) -> str:
+        """Where the point lies, for summaries (the edge says it in its units)."""
+        return "(" + ", ".join(f"{v:.8g}" for v in self.free) + ")"
 
-@dataclass(frozen=True)
-class SpecialCurvePoint(CurvePoint):
-    """A codimension-2 point located on a curve (CPC, LPPD, GPD, R1, R2, LPNS, PDNS, GH, TP)."""
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.where()}, period {self.period:.6g}, amplitude {self.amplitude:.4g})"
 
-    kind: str = ""
-    coefficient: float | None = None
-    coefficient_invariant: float | None = None
-    converged: bool = True
-    bracket: tuple = ()
-    """The free-parameter values at the two ends of the final bracket."""
-    message: str = ""
+
+@dataclass(frozen=True, repr=False)
+class SpecialCurvePoint(Special, CurvePoint):
+    """A codimension-2 point located on a curve (CPC, LPPD, GPD, R1, R2, LPNS, PDNS, TP)."""
+
     turning: int | None = None
     """For a TP: which free parameter (0 or 1) the curve turns in."""
 
 
-@dataclass
+@dataclass(frozen=True)
+class End:
+    """How one side of a curve ended."""
+
+    status: Status
+    message: str
+
+
+@dataclass(repr=False)
 class Branch:
-    """A continued branch (or curve): its points, its located special points, and why it ended."""
+    """A continued branch (or curve): its points, its located special points, why it ended, and its story."""
 
     points: list
     special: list
-    status: int
+    status: Status
     message: str
+    settings: object = None
+    """The ``ContinuationSettings`` it ran with."""
+    problem: str = ""
+    """What was continued (``problem.describe_problem()``)."""
+    counts: Counts = field(default_factory=Counts)
+    ends: tuple = ()
+    """For a curve continued on both sides: the ``End`` of the side behind its first point, then ahead."""
 
     @property
     def success(self) -> bool:
-        return self.status >= 0
+        """False if the branch ended in a failure."""
+        return self.status.success
 
-    @property
-    def status_name(self) -> str:
-        return STATUS_NAMES.get(self.status, str(self.status))
+    def of_kind(self, kind: Kind) -> list:
+        """The special points of that kind, in order along the branch."""
+        return [s for s in self.special if s.kind is kind]
+
+    def pieces(self, kind: Kind) -> list[list]:
+        """The points cut at each special point of ``kind`` (e.g. the stable and unstable parts between folds)."""
+        cuts = [0] + [s.index for s in self.of_kind(kind)] + [len(self.points)]
+        return [self.points[a:b] for a, b in zip(cuts, cuts[1:])]
+
+    def __repr__(self) -> str:
+        special = ", ".join(f"{s.kind} at {s.where()}" if hasattr(s, "where") else repr(s) for s in self.special)
+        special = special or "no special points"
+        return (f"Branch({len(self.points)} points, {special}; {self.status.value}: {self.message}; "
+                f"{self.counts.evaluations} evaluations)")
+
+
+def recast(point, kind: type):
+    """The same point as an object of ``kind`` (a subclass with the same fields, e.g. the wheelset's km/h types)."""
+    return kind(**{f.name: getattr(point, f.name) for f in fields(point)})

@@ -34,11 +34,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .errors import ShootingError
 from .flow import Flow, FlowResult
 
-
-class ShootingError(RuntimeError):
-    """Newton's method for a periodic orbit did not converge."""
+__all__ = ["PeriodicOrbit", "Shooting", "check_symmetry", "monodromy_product", "sorted_multipliers"]
 
 
 def sorted_multipliers(M: np.ndarray) -> np.ndarray:
@@ -88,11 +87,13 @@ class PeriodicOrbit:
 
     @property
     def nontrivial_multipliers(self) -> np.ndarray:
+        """The multipliers without the trivial 1 (the one nearest 1 is set aside)."""
         k = int(np.argmin(np.abs(self.multipliers - 1.0)))
         return np.delete(self.multipliers, k)
 
     @property
     def stable(self) -> bool:
+        """Every nontrivial multiplier strictly inside the unit circle."""
         return bool(np.all(np.abs(self.nontrivial_multipliers) < 1.0))
 
 
@@ -143,6 +144,7 @@ class Shooting:
 
     @property
     def dim(self) -> int:
+        """The dimension of the state."""
         return self.flow.dim
 
     def runs(self, points, period: float, p, sensitivities=(), track: int | None = None) -> list[FlowResult]:
@@ -203,6 +205,7 @@ class Shooting:
         return A
 
     def orbit(self, points, period: float, p, runs=None) -> PeriodicOrbit:
+        """The orbit through ``points`` with its monodromy (and half-period map), from ``runs`` or integrated now."""
         runs = self.runs(points, period, p) if runs is None else runs
         segments = tuple(run.monodromy for run in runs)
         product = self._close(monodromy_product(segments))

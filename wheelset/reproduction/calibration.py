@@ -34,6 +34,9 @@ import numpy as np
 from ..conicity import type_b_extended
 from ..continuation import continue_cycles
 from ..model import WheelsetModel
+from ..numerics.errors import ConvergenceError
+from ..numerics.kinds import Kind
+from ..numerics.settings import ContinuationSettings
 from ..parameters import Parameters
 from . import registry
 from .numbers import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
@@ -101,13 +104,14 @@ def model(parameters: Parameters) -> WheelsetModel:
 def section51(parameters: Parameters, stop_after: int | None = None, coefficients: bool = False):
     """The special points of the §5.1 branch for a parameter set."""
     m = model(parameters)
+    settings = ContinuationSettings(stop_after=stop_after)
     branch = continue_cycles(m, m.hopf(), speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE,
-                             stop_after=stop_after, coefficients=coefficients, progress=False)
+                             settings=settings, coefficients=coefficients, progress=False)
     return branch.special
 
 
-ROUTE_POSITIONS = {"s51.lpc1.speed": ("LPC", 0), "s51.lpc2.speed": ("LPC", 1), "s51.pd1.speed": ("PD", 0),
-                   "s51.pd2.speed": ("PD", 1)}
+ROUTE_POSITIONS = {"s51.lpc1.speed": (Kind.LPC, 0), "s51.lpc2.speed": (Kind.LPC, 1), "s51.pd1.speed": (Kind.PD, 0),
+                   "s51.pd2.speed": (Kind.PD, 1)}
 """Which special point of the §5.1 route each speed is: (kind, position among the points of that kind), in the
 paper's order along the branch."""
 
@@ -117,7 +121,7 @@ def input_speeds(special, inputs=INPUTS) -> np.ndarray:
     out = []
     for number_id in inputs:
         kind, k = ROUTE_POSITIONS[number_id]
-        speeds = [s.speed_kmh for s in special if s.kind == kind]
+        speeds = [s.speed_kmh for s in special if s.kind is kind]
         out.append(speeds[k] if len(speeds) > k else np.nan)
     return np.array(out)
 
@@ -157,7 +161,7 @@ def calibrate(start: Parameters, tolerance_kmh: float = 1e-6, max_iterations: in
         r = residuals(current, inputs)
         history.append((Coordinates(*theta), r))
         if not np.all(np.isfinite(r)):
-            raise RuntimeError(f"the §5.1 route lost a calibration point at {Coordinates(*theta)} (residuals {r})")
+            raise ConvergenceError(f"the §5.1 route lost a calibration point at {Coordinates(*theta)} (residuals {r})")
         if np.abs(r).max() < tolerance_kmh:
             return Calibration(current, Coordinates(*theta), r, history)
         J = np.empty((3, 3))
@@ -166,7 +170,7 @@ def calibrate(start: Parameters, tolerance_kmh: float = 1e-6, max_iterations: in
             shifted[k] += STEPS[k] * theta[k]
             J[:, k] = (residuals(member(Coordinates(*shifted), start), inputs) - r) / (shifted[k] - theta[k])
         theta = theta - np.linalg.solve(J, r)
-    raise RuntimeError(f"the calibration did not converge in {max_iterations} iterations; history {history}")
+    raise ConvergenceError(f"the calibration did not converge in {max_iterations} iterations; history {history}")
 
 
 @dataclass(frozen=True)
@@ -241,7 +245,7 @@ def spread(shifts) -> float:
     return float(np.sqrt(np.sum(np.square(finite)))) if finite else float("nan")
 
 
-def route(parameters: Parameters) -> list[tuple[str, float]]:
+def route(parameters: Parameters) -> list[tuple[Kind, float]]:
     """The §5.1 route of a parameter set: [(kind, km/h), ...] along the branch from the Hopf point."""
     return [(s.kind, s.speed_kmh) for s in section51(parameters)]
 

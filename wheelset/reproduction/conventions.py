@@ -15,6 +15,8 @@ from ..codim2 import nearest_point
 from ..numerics import cycles, examples, matcont
 from ..numerics.collocation import Mesh
 from ..numerics.flow import Flow
+from ..numerics.kinds import Kind
+from ..numerics.settings import ContinuationSettings
 from ..numerics.shooting import Shooting
 from . import registry
 from .numbers import codim2_point, paper_curve, paper_model, special_point
@@ -37,7 +39,7 @@ def fold_by_mesh(parameters="paper") -> Comparison:
     values = {}
     rows = []
     for k in (1, 2):
-        point = special_point("LPC", k, parameters)
+        point = special_point(Kind.LPC, k, parameters)
         by_mesh = {ntst: matcont.fold(model.flow, point.orbit, Mesh(ntst, 4)) for ntst in MESHES}
         paper = numbers[f"s51.lpc{k}.coefficient"].value
         values[k] = dict(ours=point.coefficient, paper=paper, matcont=by_mesh)
@@ -52,8 +54,8 @@ def flip_of_exact_system(c: float = 0.7) -> Comparison:
     flow = Flow(examples.exact_flip(c))
     shooting = Shooting(flow, segments=2)
     first, second = (shooting.correct([1.01, 0, 0], 2 * np.pi, [p]) for p in (-0.05, -0.04))
-    branch = cycles.from_orbits(flow, first, second, 0, (-0.1, 0.1), state_scale=0.1, period_scale=2 * np.pi,
-                                parameter_scale=0.1, segments=2, stop_after=1)
+    problem = cycles.PeriodicOrbitProblem(shooting, first.parameters, 0, cycles.Scales(0.1, 2 * np.pi, 0.1))
+    branch = cycles.from_orbits(problem, first, second, ContinuationSettings(bounds=((-0.1, 0.1),), stop_after=1))
     pd = branch.special[0]
     orbit = Shooting(flow).orbit(pd.orbit.points[:1], pd.orbit.period, pd.orbit.parameters)
     results = {ntst: matcont.period_doubling(flow, orbit, Mesh(ntst, 4)) for ntst in MESHES}
@@ -72,7 +74,7 @@ def flip_by_mesh(parameters="paper") -> Comparison:
     numbers = registry.load()
     values, rows = {}, []
     for k in (1, 2):
-        point = special_point("PD", k, parameters)
+        point = special_point(Kind.PD, k, parameters)
         results = {ntst: matcont.period_doubling(model.flow, point.orbit, Mesh(ntst, 4)) for ntst in MESHES}
         paper = numbers[f"s51.pd{k}.coefficient"].value
         values[k] = dict(ours=point.coefficient, invariant=point.coefficient_invariant, paper=paper,
@@ -92,7 +94,7 @@ def cusp_coefficients(parameters="paper", phases: int = 12, ntst: int = 40, mean
     numbers = registry.load()
     values, rows = {}, []
     for k in (1, 2):
-        point = codim2_point("CPC", k, parameters)
+        point = codim2_point(Kind.CPC, k, parameters)
         meant = {n: matcont.cusp(model.flow, point.orbit, Mesh(n, 4), stale=False) for n in meant_meshes}
         stale = []
         for s in np.arange(phases) / phases:
@@ -111,8 +113,8 @@ def cusp_coefficients(parameters="paper", phases: int = 12, ntst: int = 40, mean
 def cusp_location_by_mesh(k: int = 2, parameters="paper", meshes=(10, 20)) -> Comparison:
     """Where b = 0 along our fold curve near CPC_k when b is MATCONT's ``nf_LPC`` on a coarse mesh."""
     model = paper_model("B27", None, parameters)
-    curve = paper_curve("LPC", parameters)
-    cusp = codim2_point("CPC", k, parameters)
+    curve = paper_curve(Kind.LPC, parameters)
+    cusp = codim2_point(Kind.CPC, k, parameters)
     index = nearest_point(curve, cusp.speed_kmh, cusp.f11_mn)
     window = curve.points[max(index - 6, 0):index + 7]
     values, rows = {}, []
@@ -151,9 +153,9 @@ def against_external_matcont(parameters="paper") -> Comparison:
     """Our special points and our evaluation of MATCONT's formulas (``numbers``' meshes) beside the external run."""
     model = paper_model("B27", None, parameters)
     run = EXTERNAL_MATCONT_RUN
-    ours = {"LPC1": special_point("LPC", 1, parameters), "LPC2": special_point("LPC", 2, parameters),
-            "PD1": special_point("PD", 1, parameters), "PD2": special_point("PD", 2, parameters),
-            "LPC3": special_point("LPC", 3, parameters)}
+    ours = {"LPC1": special_point(Kind.LPC, 1, parameters), "LPC2": special_point(Kind.LPC, 2, parameters),
+            "PD1": special_point(Kind.PD, 1, parameters), "PD2": special_point(Kind.PD, 2, parameters),
+            "LPC3": special_point(Kind.LPC, 3, parameters)}
     rows, values = [], {}
     for name, point in ours.items():
         flip = name.startswith("PD")

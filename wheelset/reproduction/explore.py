@@ -17,7 +17,7 @@ from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
 from ..numerics.normal_form import first_lyapunov_coefficient
 from ..parameters import Parameters
-from ..units import kmh_to_ms, ms_to_kmh
+from ..units import MM_PER_M, ms_to_kmh, n_to_mn
 from . import figures
 
 FRAME_DPI = 72
@@ -67,7 +67,7 @@ def conicity_frames(parameters: Parameters | None = None, frames: int = 13) -> s
     def update(k):
         left.clear(), right.clear()
         conicity, result = curves[k], analyses[k]
-        left.plot(1e3 * y, conicity(y), color="tab:red" if result["lyapunov"] > 0 else "tab:blue")
+        left.plot(MM_PER_M * y, conicity(y), color="tab:red" if result["lyapunov"] > 0 else "tab:blue")
         left.set_ylim(0, 0.95)
         left.set_xlabel("$x_1$ (mm)"), left.set_ylabel(r"$\lambda$")
         kind = "subcritical" if result["lyapunov"] > 0 else "supercritical"
@@ -83,7 +83,7 @@ def conicity_frames(parameters: Parameters | None = None, frames: int = 13) -> s
 
 def eigenvalue_frames(model, speeds_kmh) -> str:
     """Slider over the speed: the eigenvalues of A0 in the complex plane crossing the imaginary axis."""
-    spectra = [model.eigenvalues(kmh_to_ms(s)) for s in speeds_kmh]
+    spectra = [model.eigenvalues(speed_kmh=s) for s in speeds_kmh]
     every = np.concatenate(spectra)
     fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=FRAME_DPI)
 
@@ -106,29 +106,29 @@ def cycle_frames(model, speeds_kmh, settle: float = 200.0, window: float = 1.0) 
     """Slider over the speed: the attractor reached by time integration (phase portrait and waveform)."""
     runs = []
     for s in speeds_kmh:
-        run = model.simulate([1e-3, 0, 0, 0], kmh_to_ms(s), settle + window, samples=int(200 * (settle + window)))
+        run = model.simulate([1e-3, 0, 0, 0], speed_kmh=s, t_end=settle + window, samples=int(200 * (settle + window)))
         keep = run.t >= settle
         runs.append((run.t[keep] - settle, run.y[:, keep], run.y[:, ::2]))
-    top = max(1e3 * np.abs(y[0]).max() for _, y, _ in runs) * 1.1 or 1.0
-    yaw = max(1e3 * np.abs(y[2]).max() for _, y, _ in runs) * 1.1 or 1.0
-    reach = max(top, 1e3 * max(np.abs(t[0]).max() for _, _, t in runs) * 1.05)
-    turn = max(yaw, 1e3 * max(np.abs(t[2]).max() for _, _, t in runs) * 1.05)
+    top = max(MM_PER_M * np.abs(y[0]).max() for _, y, _ in runs) * 1.1 or 1.0
+    yaw = max(MM_PER_M * np.abs(y[2]).max() for _, y, _ in runs) * 1.1 or 1.0
+    reach = max(top, MM_PER_M * max(np.abs(t[0]).max() for _, _, t in runs) * 1.05)
+    turn = max(yaw, MM_PER_M * max(np.abs(t[2]).max() for _, _, t in runs) * 1.05)
     fig, (phase, wave) = plt.subplots(1, 2, figsize=(9, 3.3), dpi=FRAME_DPI)
 
     def update(k):
         phase.clear(), wave.clear()
         t, y, transient = runs[k]
         # Below v_b the last second is a point: the way there (from y = 1 mm) shows what attracts it.
-        phase.plot(1e3 * transient[0], 1e3 * transient[2], color="0.8", lw=0.5)
-        phase.plot(1e3 * y[0], 1e3 * y[2], color="tab:blue")
-        if 1e3 * np.abs(y[0]).max() < 0.01 * top:
+        phase.plot(MM_PER_M * transient[0], MM_PER_M * transient[2], color="0.8", lw=0.5)
+        phase.plot(MM_PER_M * y[0], MM_PER_M * y[2], color="tab:blue")
+        if MM_PER_M * np.abs(y[0]).max() < 0.01 * top:
             phase.plot(0, 0, "o", color="tab:blue", ms=5)
         phase.set_xlim(-reach, reach), phase.set_ylim(-turn, turn)
         phase.set_xlabel("$y$ (mm)"), phase.set_ylabel(r"$\psi$ (mrad)")
         phase.set_title(f"v = {speeds_kmh[k]:.1f} km/h, after {settle:.0f} s", fontsize=9)
-        wave.plot(t, 1e3 * y[0], color="tab:blue")
+        wave.plot(t, MM_PER_M * y[0], color="tab:blue")
         wave.set_ylim(-top, top), wave.set_xlabel("time (s)"), wave.set_ylabel("$y$ (mm)")
-        wave.set_title(f"amplitude {1e3 * np.abs(y[0]).max():.3f} mm", fontsize=9)
+        wave.set_title(f"amplitude {MM_PER_M * np.abs(y[0]).max():.3f} mm", fontsize=9)
         fig.tight_layout()
 
     return _player(fig, update, len(speeds_kmh))
@@ -154,11 +154,10 @@ def explorer(parameters: Parameters | None = None):
     def refresh(*_):
         argument = (TYPE_A_WIDTHS if family.value == "A" else TYPE_B_AMPLITUDES)[row.value - 1]
         model = paper_model(family.value, argument)
-        f11_mn = f11_scale.value * parameters.f11 / 1e6
+        f11_mn = f11_scale.value * n_to_mn(parameters.f11)
         hopf = model.hopf(f11_mn=f11_mn)
-        v = kmh_to_ms(speed.value)
-        mu = model.eigenvalues(v, f11_mn=f11_mn)
-        run = model.simulate([1e-3, 0, 0, 0], v, 5.0, f11_mn=f11_mn)
+        mu = model.eigenvalues(speed_kmh=speed.value, f11_mn=f11_mn)
+        run = model.simulate([1e-3, 0, 0, 0], speed_kmh=speed.value, t_end=5.0, f11_mn=f11_mn)
         kind = "subcritical" if hopf.lyapunov > 0 else "supercritical"
         summary.value = (f"{model.conicity.name}: λ(0) = {model.lambda0:.5f}; Hopf at {hopf.speed_kmh:.3f} km/h, "
                          f"Re c1 = {hopf.lyapunov:+.2f} ({kind}); leading Re μ at {speed.value:.0f} km/h: "
@@ -168,7 +167,7 @@ def explorer(parameters: Parameters | None = None):
             fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.2))
             left.plot(mu.real, mu.imag, "o"), left.axvline(0, color="k", lw=0.8)
             left.set_xlabel(r"Re $\mu$"), left.set_ylabel(r"Im $\mu$")
-            right.plot(run.t, 1e3 * run.y[0], lw=0.8)
+            right.plot(run.t, MM_PER_M * run.y[0], lw=0.8)
             right.set_xlabel("time (s)"), right.set_ylabel("$y$ (mm)")
             plt.show()
 
@@ -182,22 +181,22 @@ def explorer(parameters: Parameters | None = None):
 def branch_frames(model, branch, frames: int = 16) -> str:
     """Slider along a branch of cycles: each cycle's phase portrait and waveform, stable or not."""
     chosen = [branch.points[int(k)] for k in np.linspace(1, len(branch.points) - 1, frames)]
-    orbits = [model.simulate(p.orbit.state, p.parameter, p.orbit.period, samples=300) for p in chosen]
-    top = max(1e3 * np.abs(run.y[0]).max() for run in orbits) * 1.1
-    yaw = max(1e3 * np.abs(run.y[2]).max() for run in orbits) * 1.1
+    orbits = [model.simulate(p.orbit.state, speed=p.speed, t_end=p.orbit.period, samples=300) for p in chosen]
+    top = max(MM_PER_M * np.abs(run.y[0]).max() for run in orbits) * 1.1
+    yaw = max(MM_PER_M * np.abs(run.y[2]).max() for run in orbits) * 1.1
     fig, (phase, wave) = plt.subplots(1, 2, figsize=(9, 3.3), dpi=FRAME_DPI)
 
     def update(k):
         phase.clear(), wave.clear()
         point, run = chosen[k], orbits[k]
         color = "tab:blue" if point.stable else "tab:red"
-        phase.plot(1e3 * run.y[0], 1e3 * run.y[2], color=color)
+        phase.plot(MM_PER_M * run.y[0], MM_PER_M * run.y[2], color=color)
         phase.set_xlim(-top, top), phase.set_ylim(-yaw, yaw)
         phase.set_xlabel("$y$ (mm)"), phase.set_ylabel(r"$\psi$ (mrad)")
         phase.set_title(f"v = {point.speed_kmh:.2f} km/h, {'stable' if point.stable else 'unstable'}", fontsize=9)
-        wave.plot(run.t, 1e3 * run.y[0], color=color)
+        wave.plot(run.t, MM_PER_M * run.y[0], color=color)
         wave.set_ylim(-top, top), wave.set_xlabel("time (s)"), wave.set_ylabel("$y$ (mm)")
-        wave.set_title(f"period {point.period:.4f} s, max|y| = {1e3 * point.amplitude:.3f} mm", fontsize=9)
+        wave.set_title(f"period {point.period:.4f} s, max|y| = {MM_PER_M * point.amplitude:.3f} mm", fontsize=9)
         fig.tight_layout()
 
     return _player(fig, update, len(chosen))
@@ -226,7 +225,7 @@ def f11_frames(model, f11_values_mn, diagram=None, speed_kmh=(100.0, 160.0), max
         right.clear()
         f11, hopf, branch = slices[k]
         figures.cycle_branch(right, branch, hopf, legend=False)
-        right.set_xlim(*speed_kmh), right.set_ylim(0, 1e3 * max_amplitude + 0.5)
+        right.set_xlim(*speed_kmh), right.set_ylim(0, MM_PER_M * max_amplitude + 0.5)
         found = ", ".join(f"{s.kind} {s.speed_kmh:.1f}" for s in branch.special) or "no fold or flip"
         title = textwrap.fill(f"f₁₁ = {f11:.3f} MN: Hopf {hopf.speed_kmh:.1f} km/h; {found}", 70)
         right.set_title(title, fontsize=9)

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
-from ..units import kmh_to_ms
+from ..numerics.kinds import Kind
+from ..units import MM_PER_M
 
 
 def wheelset_schematic(ax):
@@ -56,7 +57,7 @@ def conicity_curves(ax, conicities, y_max: float = 0.003, points: int = 400):
     """λ(y) for |y| ≤ y_max (m), y in mm on the axis (Figs.2 and 4)."""
     y = np.linspace(-y_max, y_max, points)
     for conicity in conicities:
-        ax.plot(1e3 * y, conicity(y), label=conicity.name)
+        ax.plot(MM_PER_M * y, conicity(y), label=conicity.name)
     ax.set_xlabel("lateral displacement $x_1$ (mm)")
     ax.set_ylabel(r"equivalent conicity $\lambda$")
     ax.legend(fontsize=8)
@@ -64,7 +65,7 @@ def conicity_curves(ax, conicities, y_max: float = 0.003, points: int = 400):
 
 def leading_eigenvalues(ax, model, speeds_kmh, hopf=None):
     """Real parts of the eigenvalues of A0 against the speed (km/h)."""
-    spectra = np.array([model.eigenvalues(kmh_to_ms(s)) for s in speeds_kmh])
+    spectra = np.array([model.eigenvalues(speed_kmh=s) for s in speeds_kmh])
     for k in range(spectra.shape[1]):
         ax.plot(speeds_kmh, spectra[:, k].real, lw=1.2)
     ax.axhline(0, color="k", lw=0.6)
@@ -79,7 +80,7 @@ def leading_eigenvalues(ax, model, speeds_kmh, hopf=None):
 
 def lateral_time_series(ax, result, label: str):
     """y(t) in mm of a ``WheelsetModel.simulate`` result."""
-    ax.plot(result.t, 1e3 * result.y[0], lw=0.8, label=label)
+    ax.plot(result.t, MM_PER_M * result.y[0], lw=0.8, label=label)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("$y$ (mm)")
     ax.legend(fontsize=8)
@@ -167,19 +168,19 @@ def cycle_branch(ax, branch, hopf=None, labels: bool = False, legend: bool = Tru
     from matplotlib.lines import Line2D
 
     speeds = [p.speed_kmh for p in branch.points]
-    amplitudes = [1e3 * p.amplitude for p in branch.points]
+    amplitudes = [MM_PER_M * p.amplitude for p in branch.points]
     stable = [p.stable for p in branch.points]
     for k in range(len(speeds) - 1):
         ok = stable[k] and stable[k + 1]
         ax.plot(speeds[k:k + 2], amplitudes[k:k + 2], "-" if ok else "--", color="tab:blue" if ok else "tab:red",
                 lw=1.5)
-    colours = {"LPC": "tab:red", "PD": "tab:green"}
+    colours = {Kind.LPC: "tab:red", Kind.PD: "tab:green"}
     counts, items = {}, []
     for point in branch.special:
         counts[point.kind] = counts.get(point.kind, 0) + 1
         colour = colours.get(point.kind, "0.4")
-        ax.plot(point.speed_kmh, 1e3 * point.amplitude, "o", color=colour, ms=5)
-        items.append((point.speed_kmh, 1e3 * point.amplitude, f"{point.kind}{SUBSCRIPTS[counts[point.kind]]}",
+        ax.plot(point.speed_kmh, MM_PER_M * point.amplitude, "o", color=colour, ms=5)
+        items.append((point.speed_kmh, MM_PER_M * point.amplitude, f"{point.kind}{SUBSCRIPTS[counts[point.kind]]}",
                       colour))
     if hopf is not None:
         ax.plot(hopf.speed_kmh, 0, "ks")
@@ -231,7 +232,7 @@ def codim2_diagram(ax, hopf_curve, fold_parts, flip_curve, special, paper_points
         ax.plot([p.speed_kmh for p in points], [p.f11_mn for p in points], color="tab:red", lw=1.6,
                 ls=styles.get(label[-1], "-"))
     ax.plot([p.speed_kmh for p in flip_curve.points], [p.f11_mn for p in flip_curve.points], color="tab:green", lw=1.4)
-    markers = {"CPC": ("*", "tab:red", 11), "LPPD": ("D", "tab:green", 6)}
+    markers = {Kind.CPC: ("*", "tab:red", 11), Kind.LPPD: ("D", "tab:green", 6)}
     items = []
     for label, s in special:
         marker, colour, size = markers.get(s.kind, ("o", "0.3", 5))

@@ -19,11 +19,13 @@ import numpy as np
 from ..codim2 import crossings, nearest_point, track
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
 from ..continuation import continue_cycles, cycle_at
-from ..model import F11, HopfPoint, WheelsetModel
+from ..model import HopfPoint, WheelsetModel
 from ..numerics import matcont
 from ..numerics.collocation import Mesh
+from ..numerics.kinds import Kind
 from ..numerics.results import Branch
 from ..parameters import Parameters
+from ..units import m_to_mm, n_to_mn
 from . import registry
 from .tables import Table
 
@@ -76,7 +78,7 @@ SECTION51_SPEEDS_KMH = (100.0, 160.0)
 SECTION51_MAX_AMPLITUDE = 0.008
 """§5 considers |y| ≤ 8 mm (no flange contact); the branch stops beyond it (m)."""
 
-SECTION52_BOX = dict(f11_mn=(0.2, 2.0), speed_kmh=(80.0, 220.0))
+SECTION52_BOX = dict(speed_kmh=(80.0, 220.0), f11_mn=(0.2, 2.0))
 """The window of the (v, f11) plane in which §5.2's curves are followed: it holds every point §5.2 names."""
 
 FIG7A = dict(speed_kmh=140.0, f11_mn=1.5)
@@ -94,9 +96,9 @@ def paper_branch(parameters="paper") -> Branch:
     return _branch(parameter_set(parameters))
 
 
-def special_point(kind: str, k: int, parameters="paper"):
+def special_point(kind: Kind, k: int, parameters="paper"):
     """The k-th (from 1) special point of that kind along the §5.1 branch."""
-    special = [s for s in paper_branch(parameters).special if s.kind == kind]
+    special = paper_branch(parameters).of_kind(kind)
     if len(special) < k:
         raise LookupError(f"the §5.1 branch has {len(special)} {kind} points, not {k}")
     return special[k - 1]
@@ -109,32 +111,32 @@ def _branch_at(P: Parameters, f11_mn: float, coefficients: bool = True) -> Branc
                            max_amplitude=SECTION51_MAX_AMPLITUDE, coefficients=coefficients, progress=False)
 
 
-def _start_of(P: Parameters, kind: str):
+def _start_of(P: Parameters, kind: Kind):
     """LPC1 or PD1 of the branch at Table 1's f11 to start the curve from; for a flip curve whose pair PD1/PD2
     does not exist at that f11 (it lives in a sliver of f11, see the calibration page), the first flip of
     the branch at a slightly lower f11, on the same curve."""
     for factor in (1.0, 0.99, 0.98, 0.96):
-        branch = _branch(P) if factor == 1.0 else _branch_at(P, factor * P.f11 / 1e6)
-        found = [s for s in branch.special if s.kind == kind]
+        branch = _branch(P) if factor == 1.0 else _branch_at(P, factor * n_to_mn(P.f11))
+        found = branch.of_kind(kind)
         if found:
             return found[0]
     raise LookupError(f"no {kind} on the §5.1 branch at f11 between 0.96 and 1 times Table 1's")
 
 
 @lru_cache(maxsize=None)
-def _curve(P: Parameters, kind: str) -> Branch:
+def _curve(P: Parameters, kind: Kind) -> Branch:
     return track(_model(P, "B27", None), _start_of(P, kind), progress=False, **SECTION52_BOX)
 
 
-def paper_curve(kind: str, parameters="paper") -> Branch:
-    """§5.2's fold curve (``"LPC"``, from LPC1) or flip curve (``"PD"``, from PD1) in (v, f11)."""
+def paper_curve(kind: Kind, parameters="paper") -> Branch:
+    """§5.2's fold curve (``Kind.LPC``, from LPC1) or flip curve (``Kind.PD``, from PD1) in (v, f11)."""
     return _curve(parameter_set(parameters), kind)
 
 
-def codim2_point(kind: str, k: int, parameters="paper"):
+def codim2_point(kind: Kind, k: int, parameters="paper"):
     """The k-th CPC (on the fold curve) or LPPD (on the flip curve), numbered by decreasing speed as in §5.2."""
-    curve = paper_curve("LPC" if kind == "CPC" else "PD", parameters)
-    points = sorted((s for s in curve.special if s.kind == kind), key=lambda s: -s.speed_kmh)
+    curve = paper_curve(Kind.LPC if kind is Kind.CPC else Kind.PD, parameters)
+    points = sorted(curve.of_kind(kind), key=lambda s: -s.speed_kmh)
     if len(points) < k:
         raise LookupError(f"the §5.2 curve has {len(points)} {kind} points, not {k}")
     return points[k - 1]
@@ -142,9 +144,8 @@ def codim2_point(kind: str, k: int, parameters="paper"):
 
 def flip_curve_f11_at(speed_kmh: float, parameters="paper") -> float:
     """f11 (MN) of the flip curve where it passes ``speed_kmh``, on its arc through PD1 (Fig.7b's point)."""
-    pd1 = special_point("PD", 1, parameters)
-    here = pd1.orbit.parameters[F11] / 1e6
-    found = [f for v, f in crossings(paper_curve("PD", parameters), speed_kmh=speed_kmh) if abs(f - here) < 0.05]
+    here = special_point(Kind.PD, 1, parameters).f11_mn
+    found = [f for v, f in crossings(paper_curve(Kind.PD, parameters), speed_kmh=speed_kmh) if abs(f - here) < 0.05]
     if not found:
         raise LookupError(f"the flip curve through PD1 does not pass {speed_kmh} km/h near PD1")
     return min(found, key=lambda f: abs(f - here))
@@ -153,7 +154,7 @@ def flip_curve_f11_at(speed_kmh: float, parameters="paper") -> float:
 @lru_cache(maxsize=None)
 def _cycles_at(P: Parameters, speed_kmh: float, f11_mn: float) -> tuple:
     model, branch = _model(P, "B27", None), _branch_at(P, f11_mn, coefficients=False)
-    return tuple(cycle_at(model, a, speed_kmh, other=b) for a, b in zip(branch.points, branch.points[1:])
+    return tuple(cycle_at(model, a, speed_kmh=speed_kmh, other=b) for a, b in zip(branch.points, branch.points[1:])
                  if (a.speed_kmh - speed_kmh) * (b.speed_kmh - speed_kmh) <= 0 and a.speed_kmh != b.speed_kmh)
 
 
@@ -178,7 +179,7 @@ MATCONT_FLIP_MESH = (80, 4)
 
 def _matcont_flip(P: Parameters, k: int) -> float:
     """The k-th flip's coefficient as MATCONT's nf_PD prints it (its own normalisation, 2(ŵ·v)²·c)."""
-    point = special_point("PD", k, P)
+    point = special_point(Kind.PD, k, P)
     return matcont.period_doubling(_model(P, "B27", None).flow, point.orbit, Mesh(*MATCONT_FLIP_MESH)).printed
 
 
@@ -191,31 +192,31 @@ def _nearest_multiplier(point, value: float) -> float:
 SECTION5 = {
     "s5.hopf_speed": lambda P: _hopf(P, "B27", None).speed_kmh,
     "s5.lyapunov": lambda P: _hopf(P, "B27", None).lyapunov,
-    "s51.lpc1.speed": lambda P: special_point("LPC", 1, P).speed_kmh,
-    "s51.lpc1.coefficient": lambda P: special_point("LPC", 1, P).coefficient,
-    "s51.lpc2.speed": lambda P: special_point("LPC", 2, P).speed_kmh,
-    "s51.lpc2.coefficient": lambda P: special_point("LPC", 2, P).coefficient,
-    "s51.pd1.speed": lambda P: special_point("PD", 1, P).speed_kmh,
+    "s51.lpc1.speed": lambda P: special_point(Kind.LPC, 1, P).speed_kmh,
+    "s51.lpc1.coefficient": lambda P: special_point(Kind.LPC, 1, P).coefficient,
+    "s51.lpc2.speed": lambda P: special_point(Kind.LPC, 2, P).speed_kmh,
+    "s51.lpc2.coefficient": lambda P: special_point(Kind.LPC, 2, P).coefficient,
+    "s51.pd1.speed": lambda P: special_point(Kind.PD, 1, P).speed_kmh,
     "s51.pd1.coefficient": lambda P: _matcont_flip(P, 1),
-    "s51.pd2.speed": lambda P: special_point("PD", 2, P).speed_kmh,
+    "s51.pd2.speed": lambda P: special_point(Kind.PD, 2, P).speed_kmh,
     "s51.pd2.coefficient": lambda P: _matcont_flip(P, 2),
-    "s51.pd.multiplier": lambda P: _nearest_multiplier(special_point("PD", 1, P), -1.0),
-    "s51.lpc.multiplier": lambda P: _nearest_multiplier(special_point("LPC", 2, P), 1.0),
-    "s52.cpc1.speed": lambda P: codim2_point("CPC", 1, P).speed_kmh,
-    "s52.cpc1.f11": lambda P: codim2_point("CPC", 1, P).f11_mn,
-    "s52.cpc1.coefficient": lambda P: codim2_point("CPC", 1, P).coefficient,
-    "s52.cpc2.speed": lambda P: codim2_point("CPC", 2, P).speed_kmh,
-    "s52.cpc2.f11": lambda P: codim2_point("CPC", 2, P).f11_mn,
-    "s52.cpc2.coefficient": lambda P: codim2_point("CPC", 2, P).coefficient,
-    "s52.lppd1.speed": lambda P: codim2_point("LPPD", 1, P).speed_kmh,
-    "s52.lppd1.f11": lambda P: codim2_point("LPPD", 1, P).f11_mn,
-    "s52.lppd2.speed": lambda P: codim2_point("LPPD", 2, P).speed_kmh,
-    "s52.lppd2.f11": lambda P: codim2_point("LPPD", 2, P).f11_mn,
+    "s51.pd.multiplier": lambda P: _nearest_multiplier(special_point(Kind.PD, 1, P), -1.0),
+    "s51.lpc.multiplier": lambda P: _nearest_multiplier(special_point(Kind.LPC, 2, P), 1.0),
+    "s52.cpc1.speed": lambda P: codim2_point(Kind.CPC, 1, P).speed_kmh,
+    "s52.cpc1.f11": lambda P: codim2_point(Kind.CPC, 1, P).f11_mn,
+    "s52.cpc1.coefficient": lambda P: codim2_point(Kind.CPC, 1, P).coefficient,
+    "s52.cpc2.speed": lambda P: codim2_point(Kind.CPC, 2, P).speed_kmh,
+    "s52.cpc2.f11": lambda P: codim2_point(Kind.CPC, 2, P).f11_mn,
+    "s52.cpc2.coefficient": lambda P: codim2_point(Kind.CPC, 2, P).coefficient,
+    "s52.lppd1.speed": lambda P: codim2_point(Kind.LPPD, 1, P).speed_kmh,
+    "s52.lppd1.f11": lambda P: codim2_point(Kind.LPPD, 1, P).f11_mn,
+    "s52.lppd2.speed": lambda P: codim2_point(Kind.LPPD, 2, P).speed_kmh,
+    "s52.lppd2.f11": lambda P: codim2_point(Kind.LPPD, 2, P).f11_mn,
     # At a fold-flip the flip curve's −1 is joined by a +1; the detector puts it there (by construction).
-    "s52.lppd.multipliers": lambda P: _nearest_multiplier(codim2_point("LPPD", 1, P), -1.0),
+    "s52.lppd.multipliers": lambda P: _nearest_multiplier(codim2_point(Kind.LPPD, 1, P), -1.0),
     "s52.fig7a.cycles": lambda P: len(cycles_at(**FIG7A, parameters=P)),
     # The paper's claim is that the displacement stays below 6 mm: the largest cycle there says otherwise.
-    "s52.fig7a.max_amplitude": lambda P: 1e3 * max(c.amplitude for c in cycles_at(**FIG7A, parameters=P)),
+    "s52.fig7a.max_amplitude": lambda P: m_to_mm(max(c.amplitude for c in cycles_at(**FIG7A, parameters=P))),
     "s52.fig7b.f11": lambda P: flip_curve_f11_at(143.574, P),
 }
 """How each §5 number follows from a parameter set (used for the calibration table and its sensitivities)."""
@@ -292,12 +293,12 @@ def fold_curve_parts(parameters="paper") -> list:
     from ..numerics.periodic_normal_form import fold_coefficient
 
     P = parameter_set(parameters)
-    curve = paper_curve("LPC", P)
+    curve = paper_curve(Kind.LPC, P)
     points = curve.points
-    cuts = sorted(nearest_point(curve, s.speed_kmh, s.f11_mn) for s in curve.special if s.kind == "CPC")
+    cuts = sorted(s.index for s in curve.of_kind(Kind.CPC))
     ends = list(zip([0] + cuts, cuts + [len(points) - 1]))
     pieces = [points[a:b + 1] for a, b in ends]
-    here = nearest_point(curve, special_point("LPC", 1, P).speed_kmh, P.f11 / 1e6)
+    here = nearest_point(curve, special_point(Kind.LPC, 1, P).speed_kmh, n_to_mn(P.f11))
     start = next(k for k, (a, b) in enumerate(ends) if a <= here <= b)
     order = [start] + [k for k in range(len(pieces)) if k != start and 0 < k < len(pieces) - 1] + \
             [k for k in range(len(pieces)) if k != start and not 0 < k < len(pieces) - 1]
@@ -313,10 +314,11 @@ def fold_curve_parts(parameters="paper") -> list:
 def paper_codim2_points() -> list:
     """The paper's §5.2 points as printed: [("CPC₁", v km/h, f11 MN), ("CPC₂", ...), ("LPPD₁", ...), ("LPPD₂", ...)]."""
     numbers = registry.load()
-    return [(f"{kind}{'₀₁₂'[k]}", numbers[f"s52.{kind.lower()}{k}.speed"].value, numbers[f"s52.{kind.lower()}{k}.f11"].value)
-            for kind in ("CPC", "LPPD") for k in (1, 2)]
+    return [(f"{kind}{'₀₁₂'[k]}", numbers[f"s52.{kind.label.lower()}{k}.speed"].value,
+             numbers[f"s52.{kind.label.lower()}{k}.f11"].value)
+            for kind in (Kind.CPC, Kind.LPPD) for k in (1, 2)]
 
 
 def codim2_points(parameters="paper") -> list:
     """§5.2's named points on our curves: [("CPC₁", point), ("CPC₂", ...), ("LPPD₁", ...), ("LPPD₂", ...)]."""
-    return [(f"{kind}{'₀₁₂'[k]}", codim2_point(kind, k, parameters)) for kind in ("CPC", "LPPD") for k in (1, 2)]
+    return [(f"{kind}{'₀₁₂'[k]}", codim2_point(kind, k, parameters)) for kind in (Kind.CPC, Kind.LPPD) for k in (1, 2)]

@@ -28,9 +28,9 @@ from scipy.optimize import least_squares
 
 from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
-from ..parameters import DELTA1
+from ..numerics.errors import ConvergenceError
 from ..numerics.normal_form import first_lyapunov_coefficient
-from ..parameters import Parameters
+from ..parameters import DELTA1, Parameters
 from ..units import KMH_PER_MS
 from . import registry
 
@@ -78,7 +78,7 @@ def fit_table2(lam0, speeds_kmh, last_digit, start, q: float | None = None) -> T
     result = least_squares(residual, start[free], x_scale=np.abs(start[free]), xtol=1e-14, ftol=1e-14, gtol=1e-14,
                            max_nfev=20000)
     if not result.success:
-        raise RuntimeError(f"the Table 2 fit did not converge: {result.message}")
+        raise ConvergenceError(f"the Table 2 fit did not converge: {result.message}")
     theta = combinations(result.x)
     return Table2Fit(theta, speed_from_combinations(theta, lam0) * KMH_PER_MS, result.fun)
 
@@ -131,7 +131,7 @@ def family_edges(start: Parameters, step: float = 2.5e-4, resolution: float = 3e
             target = here + direction * min(h, abs(limit - here))
             try:
                 found = family_member(target, member, max_nfev=max_nfev)
-            except RuntimeError:
+            except ConvergenceError:
                 h /= 2
                 continue
             here, member = target, found.parameters(b=start.b, L=start.L)
@@ -249,13 +249,13 @@ def family_member(r0_b: float, start: Parameters, max_nfev: int = 5000, q: float
     the fit takes the best value, or holds ``q`` at the given value (to 1e-8
     relative) so that the effect of that weak direction can be measured.
     ``max_nfev`` bounds the evaluations of the least-squares fit.  Raises
-    ``RuntimeError`` if the fit does not reach Table 2's lower bound
+    ``ConvergenceError`` if the fit does not reach Table 2's lower bound
     (about one unit of the last digit, see ``fit_table2``) and the Hopf values
     to their printed digits: then ``start`` was too far from the family.
     """
     a, m, r = _fit(r0_b, start.coefficients, start.m, "matcont", q, max_nfev)
     if not fits(r):
-        raise RuntimeError(f"no family member at r0·b = {r0_b:g} near the start: residuals {np.round(r, 3)} "
+        raise ConvergenceError(f"no family member at r0·b = {r0_b:g} near the start: residuals {np.round(r, 3)} "
                            "(last printed digits; Table 2 rows then Hopf values)")
     return FamilyMember(float(r0_b), a, m, r)
 

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import highspy
 
+from ..numerics.errors import ConvergenceError
 from ..units import KMH_PER_MS
 
 
@@ -282,7 +283,7 @@ def minimax_fit(lam0, speeds_kmh, last_digits, start_threshold: float = 0.8, mar
     misfit = float(np.abs(row_misfits).max())
     proof = certify(lam0, speeds_kmh, last_digits, threshold=misfit - margin, witness=False)
     if not proof.proved:
-        raise RuntimeError(f"the descent stopped at {misfit:.4f} units, but {misfit - margin:.4f} could not be "
+        raise ConvergenceError(f"the descent stopped at {misfit:.4f} units, but {misfit - margin:.4f} could not be "
                            f"proven infeasible ({proof.message}): a better fit exists, e.g. {proof.best}")
     # Nelder–Mead levels the binding rows to a few 1e-4 units: a fifth of the margin tells them apart.
     binding = tuple(int(i) for i in np.flatnonzero(np.abs(row_misfits) >= misfit - margin / 5))
