@@ -16,7 +16,10 @@ execute:
 parse:
   myst_enable_extensions: [dollarmath, amsmath]
 
+bibtex_bibfiles: [book/references.bib]
+
 sphinx:
+  extra_extensions: [sphinx.ext.autodoc, sphinx_exercise]
   local_extensions:
     offline_assets: book/_ext
   config:
@@ -30,6 +33,10 @@ sphinx:
     html_static_path: [book/_static]
     html_css_files: [wheelset.css]
     suppress_warnings: ["mystnb.unknown_mime_type"]
+    # The API reference (book/api.md): members in the order of the source, signatures without type hints
+    # (the docstrings say the types and units).
+    autodoc_member_order: bysource
+    autodoc_typehints: none
 
 html:
   use_repository_button: false

@@ -91,14 +91,14 @@ def periodic_orbits(func, parameters, free: int, times, states, bounds, *, ntst:
     return AutoBranch(special, len(points), seconds, labelled, settings, func, stpnt)
 
 
-def locus(branch: AutoBranch, kind: str, free: tuple[int, int], bounds, uzr=None) -> AutoLocus:
+def locus(branch: AutoBranch, kind: str, free: tuple[int, int], bounds, uzr=None, nmx: int = 3000) -> AutoLocus:
     """The locus in PAR(``free[0]``), PAR(``free[1]``) of AUTO's first ``kind`` ("LPC" or "PD") point, in both
     directions, within ``bounds`` (one pair per PAR); ISW = 2, which in AUTO takes a run that generates starting
     data and a run on the locus itself.  ``uzr``: AUTO's UZR (user points labelled on the way)."""
     from bifpy import auto
 
     icu = [free[0], free[1], auto.PERIOD_INDEX]
-    settings = dict(branch.settings, nmx=3000, ds=0.01, dsmin=1e-6, dsmax=0.2, rl0=bounds[0][0], rl1=bounds[0][1])
+    settings = dict(branch.settings, nmx=nmx, ds=0.01, dsmin=1e-6, dsmax=0.2, rl0=bounds[0][0], rl1=bounds[0][1])
     stop = {free[1]: list(bounds[1])}
     special, count = [], 0
     clock = time.perf_counter()
@@ -140,20 +140,22 @@ def equations(model):
 
 
 def continue_cycles(model, start, speed_kmh=(100.0, 170.0), ntst: int = 80, ncol: int = 4,
-                    tolerance: float = 1e-9) -> AutoBranch:
+                    tolerance: float = 1e-9, nmx: int = 3000) -> AutoBranch:
     """Continue AUTO's periodic orbits of the wheelset in the speed from our cycle ``start`` until ``speed_kmh[0]``;
     the special points' speeds in km/h."""
     run = model.simulate(start.orbit.state, speed=start.speed, t_end=start.period, samples=801)
     low, high = (kmh_to_ms(v) for v in speed_kmh)
     branch = periodic_orbits(equations(model), [start.speed, n_to_mn(model.parameters.f11)], 1, run.t,
                              (STATE_SCALE * run.y).T, (low - kmh_to_ms(1.0), high), ntst=ntst, ncol=ncol,
-                             tolerance=tolerance, stop={1: low})
+                             tolerance=tolerance, stop={1: low}, nmx=nmx)
     branch.special = [(kind, ms_to_kmh(v), period) for kind, v, period in branch.special]
     return branch
 
 
-def wheelset_locus(branch: AutoBranch, kind: str, speed_kmh=(80.0, 220.0), f11_mn=(0.2, 2.0)) -> AutoLocus:
-    """The locus (v, f11) of AUTO's first ``kind`` point of the wheelset's branch, in km/h and MN."""
-    curve = locus(branch, kind, (1, 2), (tuple(kmh_to_ms(v) for v in speed_kmh), tuple(f11_mn)))
+def wheelset_locus(branch: AutoBranch, kind: str, speed_kmh=(80.0, 220.0), f11_mn=(0.2, 2.0), uzr=None,
+                   nmx: int = 3000) -> AutoLocus:
+    """The locus (v, f11) of AUTO's first ``kind`` point of the wheelset's branch, in km/h and MN (``uzr``: AUTO's
+    user points, ``{2: [f11 in MN, ...]}``)."""
+    curve = locus(branch, kind, (1, 2), (tuple(kmh_to_ms(v) for v in speed_kmh), tuple(f11_mn)), uzr=uzr, nmx=nmx)
     curve.special = [(name, (ms_to_kmh(v), f)) for name, (v, f) in curve.special]
     return curve

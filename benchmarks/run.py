@@ -1,19 +1,34 @@
-"""Time the main computations beside MATCONT's reported times and AUTO-07p's, and print the ratios.
+"""Time the main computations beside AUTO-07p's, like with like, and beside MATCONT's reported times.
 
 Not a test: run ``python benchmarks/run.py`` (add ``--quick`` to skip AUTO-07p's two-parameter loci).  It
 writes ``benchmarks/results.json``, which the book's *Performance* page shows with the machine it ran on.
 
-Three times, defined once (the core issue):
+Our three times, defined once:
 
 * **first run**: a fresh process with an empty disk cache: the symbolic model, code generation, numba
   compilation and the computation;
 * **cold**: a fresh process with the disk cache of a previous run;
 * **warm**: the same computation a second time in one process.
 
-The computations: the §5.1 branch from the Hopf point with its five special points (the route the paper
-times leg by leg: Hopf → LPC1 14.8 s, → LPC2 7.7 s, → PD1 11.7 s, → PD2 2 s in MATCONT), the fold curve of
-§5.2 (MATCONT: CPC1 → CPC2 102.4 s) and the flip curve (LPPD1 → LPPD2 314 s).  AUTO-07p runs the same
-branch (NTST = 80, agreeing with ours to 1e-9) and, with ISW = 2, the same two curves in the same box.
+AUTO-07p's, apart: its **whole call** (``bifpy``'s tracing of the equations, gfortran compiling them, the
+continuation, parsing), its **start-up** (the same call with NMX = 2: everything but the continuation), and
+their difference, its **continuation**.  Like is compared with like: AUTO's continuation with our warm time,
+AUTO's whole call with our cold time (both pay for starting), and our first run is shown beside both.
+
+The computations:
+
+* **the same span**: the cycles from the Hopf point over 100–170 km/h without the 8 mm stop, the problem
+  both codes solve the same way (ours without normal-form coefficients, which AUTO does not compute); the
+  special points of both are compared with each other and with a fine reference (AUTO-07p at NTST = 240);
+* **the §5.1 branch** as the book computes it (100–160 km/h, 8 mm stop, coefficients), with the legs the
+  paper times (Hopf → LPC1 → LPC2 → PD1 → PD2: 14.8, 7.7, 11.7 and 2 s in MATCONT);
+* **the §5.2 curves** (fold from LPC1, flip from PD1, in the box 80–220 km/h × 0.2–2 MN), with the legs
+  between their codimension-2 points measured from the timestamps of the accepted points (MATCONT: CPC1 →
+  CPC2 102.4 s, LPPD1 → LPPD2 314 s), and their accuracy: the speeds where each code's curve crosses a few
+  values of f11 (UZ points), against AUTO-07p at NTST = 240.
+
+MATCONT's times come from the paper (2022, hardware and settings unknown): ratios to them are indicative,
+across machines.
 """
 from __future__ import annotations
 
@@ -29,10 +44,17 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results.json"
+sys.path.insert(0, str(HERE))
 
 MATCONT_SECONDS = {"Hopf → LPC1": 14.8, "LPC1 → LPC2": 7.7, "LPC2 → PD1": 11.7, "PD1 → PD2": 2.0,
                    "CPC1 → CPC2 (fold curve)": 102.4, "LPPD1 → LPPD2 (flip curve)": 314.0}
 """MATCONT's elapsed times as the paper reports them (§5.1, §5.2)."""
+SPAN_KMH = (100.0, 170.0)
+"""The span both codes continue the cycles over, without an amplitude stop."""
+USER_F11_MN = {"fold curve": (1.4, 1.6), "flip curve": (0.5, 1.0, 1.4)}
+"""Values of f11 (MN) where each curve's crossings are compared between the codes (UZ points)."""
+FINE_NTST = 240
+"""AUTO-07p's mesh for the fine reference (80 is its working mesh)."""
 
 
 def machine() -> str:
@@ -46,8 +68,22 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {numpy.__version__}"
 
 
+# --- ours, in a fresh process ---------------------------------------------------------------------------------
+
+def span_branch(model, hopf, **options):
+    """The cycles over ``SPAN_KMH`` without the amplitude stop and (unless asked) without coefficients."""
+    from wheelset.continuation import continue_cycles
+
+    return continue_cycles(model, hopf, speed_kmh=SPAN_KMH, coefficients=options.pop("coefficients", False),
+                           progress=False, **options)
+
+
+def special_of(branch) -> list:
+    return [(s.kind.label, s.speed_kmh, s.period) for s in branch.special]
+
+
 def branch_task() -> dict:
-    """The §5.1 branch (Hopf point included), timed from the import of the library, phase by phase."""
+    """The span and the §5.1 branch, timed from the import of the library, phase by phase."""
     import numpy as np
 
     stamps = [("start", time.perf_counter())]
@@ -60,27 +96,30 @@ def branch_task() -> dict:
     compiled = model.field.compiled
     stamps.append(("derivatives and generated code (sympy), or the cache entry read", time.perf_counter()))
     # Numba compiles (or loads from its cache) each function at its first call: make every first call here.
-    x, p = np.full(4, 1e-4), model.parameter_vector(30.0)
+    x, p = np.full(4, 1e-4), model.parameter_vector(speed=30.0)
     compiled.rhs(x, p), compiled.jacobian(x, p), compiled.parameter_jacobian(x, p)
     compiled.jacobian_parameter_derivative(x, p), compiled.second_form(x, p, x, x)
     [compiled.derivative(x, p, order) for order in (2, 3)]
     model.flow.run(x, 0.05, p, monodromy=True)
     stamps.append(("numba: compiled, or loaded from its cache", time.perf_counter()))
-    branch = paper_branch()
-    stamps.append(("Hopf point and branch", time.perf_counter()))
+    span = span_branch(model, model.hopf())
+    stamps.append(("Hopf point and the span 100–170 km/h", time.perf_counter()))
     phases = {name: stamps[k + 1][1] - stamps[k][1] for k, (name, _) in enumerate(stamps[1:])}
-    return {"seconds": stamps[-1][1] - stamps[0][1], "phases": phases,
-            "special": [(s.kind, s.speed_kmh) for s in branch.special]}
+    clock = time.perf_counter()
+    paper_branch()
+    return {"seconds": stamps[-1][1] - stamps[0][1], "phases": phases, "special": special_of(span),
+            "section51 after it": time.perf_counter() - clock}
 
 
 def curves_task() -> dict:
     """The §5.2 fold and flip curves (from the §5.1 branch, which is timed apart), timed from the import."""
     start = time.perf_counter()
+    from wheelset.numerics import Kind
     from wheelset.reproduction import paper_branch, paper_curve
 
     paper_branch()
     middle = time.perf_counter()
-    paper_curve("LPC"), paper_curve("PD")
+    paper_curve(Kind.LPC), paper_curve(Kind.PD)
     return {"seconds": time.perf_counter() - start, "curves": time.perf_counter() - middle}
 
 
@@ -97,36 +136,63 @@ def in_fresh_process(task: str, cache: str) -> dict:
     return result
 
 
-def legs(model, hopf, window) -> dict:
+# --- ours, warm -------------------------------------------------------------------------------------------------
+
+def timed(function):
+    clock = time.perf_counter()
+    result = function()
+    return time.perf_counter() - clock, result
+
+
+def legs(model, hopf) -> dict:
     """Warm times up to each special point of §5.1, as differences: the legs MATCONT reports."""
     from wheelset.continuation import continue_cycles
+    from wheelset.numerics import ContinuationSettings
+    from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
 
     to = [0.0]
     for k in (1, 2, 3, 4):
-        clock = time.perf_counter()
-        continue_cycles(model, hopf, stop_after=k, progress=False, **window)
-        to.append(time.perf_counter() - clock)
+        to.append(timed(lambda: continue_cycles(model, hopf, speed_kmh=SECTION51_SPEEDS_KMH,
+                                                max_amplitude=SECTION51_MAX_AMPLITUDE, progress=False,
+                                                settings=ContinuationSettings(stop_after=k)))[0])
     names = ("Hopf → LPC1", "LPC1 → LPC2", "LPC2 → PD1", "PD1 → PD2")
     return {name: to[k + 1] - to[k] for k, name in enumerate(names)}
 
 
-def curve_legs(model, start, kinds) -> dict:
-    """A whole curve in the §5.2 box, and the time between the two points of ``kinds`` along it (warm)."""
-    from wheelset.codim2 import nearest_point, track
+def leg_between(curve, stamps: dict, kind) -> float:
+    """The time spent on the curve between its first two points of ``kind``, from the acceptance timestamps.
+
+    Each edge between neighbouring points costs the interval before the later-accepted of the two was accepted
+    (its step, and any location in it); the curve was traced outwards from its start in both directions.
+    """
+    ends = sorted(s.index for s in curve.of_kind(kind))[:2]
+    cost = [stamps[tuple(p.free)] for p in curve.points]
+    order = [c[0] for c in cost]
+    # Edge k joins points k − 1 and k; the two end edges hold the points themselves (and their locations).
+    return sum(cost[k][1] if order[k] > order[k - 1] else cost[k - 1][1] for k in range(ends[0], ends[1] + 1))
+
+
+def curve_record(model, start, kind, name) -> dict:
+    """A whole §5.2 curve (warm), its leg between its two points of ``kind``, and its UZ points."""
+    from wheelset.codim2 import track
     from wheelset.reproduction import SECTION52_BOX
 
-    stamps = []
+    stamps, last = {}, [time.perf_counter(), None]
+
+    def stamp(point):
+        now = time.perf_counter()
+        stamps[tuple(point.free)] = (len(stamps), now - last[0])
+        last[0] = now
+
     clock = time.perf_counter()
-    curve = track(model, start, progress=False, callback=lambda point: stamps.append(time.perf_counter()),
+    last[0] = clock
+    curve = track(model, start, progress=False, callback=stamp, user_points={"f11_mn": USER_F11_MN[name]},
                   **SECTION52_BOX)
     total = time.perf_counter() - clock
-    ends = [s for s in curve.special if s.kind == kinds]
-    # The leg between the two points: the time spent on the curve points between them (the curve is traced
-    # from the start outwards in two directions, so the leg is a sum over the points it contains).
-    index = [nearest_point(curve, s.speed_kmh, s.f11_mn) for s in ends[:2]]
-    share = (abs(index[1] - index[0]) / max(len(curve.points) - 1, 1)) if len(index) == 2 else float("nan")
-    return {"whole curve": total, "points": len(curve.points), "leg share": share, "leg": share * total,
-            "callbacks": len(stamps)}
+    from wheelset.numerics import Kind
+
+    return {"whole curve": total, "points": len(curve.points), "leg": leg_between(curve, stamps, kind),
+            "user points": [(p.f11_mn, p.speed_kmh) for p in curve.of_kind(Kind.UZ)]}
 
 
 def profiled(function) -> dict:
@@ -147,11 +213,11 @@ def by_function(stats: dict, top: int = 8) -> list:
     return [(name, seconds, seconds / total) for name, seconds in rows]
 
 
-STEPS = (("start: the first two cycles from the Hopf normal form", "cycles.py", "first_cycles", ()),
-         ("continuation steps: predictor and shooting Newton", "palc.py", "correct", ("trial",)),
-         ("event test functions at each point", "events.py", "value", ("trial",)),
-         ("locating the special points", "palc.py", "locate", ()),
-         ("normal-form coefficients at them", "events.py", "describe", ()))
+STEPS = (("start: the first two cycles from the Hopf normal form", "cycles.py", "start_at_hopf", ()),
+         ("continuation steps: predictor and shooting Newton", "palc.py", "_step", ()),
+         ("event test functions at each point", "events.py", "value", ("_trial",)),
+         ("locating the special points", "locate.py", "locate", ()),
+         ("normal-form coefficients at them", "events.py", "coefficients_reported", ()))
 """The steps of a continuation, as (step, file, function, callers not counted: those inside a location)."""
 
 
@@ -169,77 +235,94 @@ def by_step(stats: dict) -> list:
     return rows + [("the rest (branch bookkeeping, tangents, point records)", rest, rest / total)]
 
 
-def measure(quick: bool = False) -> dict:
+def warm_record(model, hopf) -> dict:
     from wheelset.continuation import continue_cycles
-    from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, numbers, paper_model
-    from wheelset.reproduction import special_point
+    from wheelset.numerics import Kind
+    from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, numbers
 
-    results = {"machine": machine(), "date": time.strftime("%Y-%m-%d"), "matcont": MATCONT_SECONDS}
+    span_branch(model, hopf)
+    seconds, span = timed(lambda: span_branch(model, hopf))
+    record = {"span": {"seconds": seconds, "special": special_of(span), "points": len(span.points),
+                       "end": span.message}}
+    window = dict(speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE, progress=False)
+    record["branch"] = timed(lambda: continue_cycles(model, hopf, **window))[0]
+    record["legs"] = legs(model, hopf)
+    numbers.paper_curve(Kind.LPC), numbers.paper_curve(Kind.PD)  # compiled and cached: the next runs are warm
+    P = numbers.parameter_set("paper")
+    record["fold curve"] = curve_record(model, numbers._start_of(P, Kind.LPC), Kind.CPC, "fold curve")
+    record["flip curve"] = curve_record(model, numbers._start_of(P, Kind.PD), Kind.LPPD, "flip curve")
+    stats = profiled(lambda: continue_cycles(model, hopf, **window))
+    return record, span, by_function(stats), by_step(stats)
+
+
+# --- AUTO-07p -------------------------------------------------------------------------------------------------
+
+def auto07p_record(model, span, quick: bool) -> dict | None:
+    import auto07p
+
+    if not auto07p.available():
+        return None
+    start = span.points[3]
+    theirs = auto07p.continue_cycles(model, start, speed_kmh=SPAN_KMH)
+    startup = auto07p.continue_cycles(model, start, speed_kmh=SPAN_KMH, nmx=2)
+    fine = auto07p.continue_cycles(model, start, speed_kmh=SPAN_KMH, ntst=FINE_NTST, tolerance=1e-11)
+    out = {"span": {"whole call": theirs.seconds, "start-up": startup.seconds,
+                    "continuation": theirs.seconds - startup.seconds, "points": theirs.points,
+                    "special": theirs.special},
+           "fine reference": {"ntst": FINE_NTST, "special": fine.special}}
+    if quick:
+        return out
+    for kind, name in (("LPC", "fold curve"), ("PD", "flip curve")):
+        user = {2: list(USER_F11_MN[name])}
+        curve = auto07p.wheelset_locus(theirs, kind, uzr=user)
+        restart_startup = auto07p.wheelset_locus(theirs, kind, nmx=2).seconds / 4
+        reference = auto07p.wheelset_locus(fine, kind, uzr=user)
+        out[name] = {"whole call": curve.seconds, "start-up per restart": restart_startup,
+                     "continuation": curve.seconds - 4 * restart_startup, "points": curve.points,
+                     "user points": user_points(curve), "reference user points": user_points(reference)}
+    return out
+
+
+def user_points(locus) -> list:
+    """(f11 MN, speed km/h) of AUTO's UZ points on a locus."""
+    return sorted((f, v) for name, (v, f) in locus.special if name == "USER_SPECIFIED_VALUE")
+
+
+# --- the record ---------------------------------------------------------------------------------------------------
+
+def measure(quick: bool = False) -> dict:
+    from wheelset.reproduction import paper_model
+
+    results = {"machine": machine(), "date": time.strftime("%Y-%m-%d"), "matcont": MATCONT_SECONDS,
+               "span_kmh": SPAN_KMH, "user_f11_mn": USER_F11_MN}
     results["first run"], results["cold"] = {}, {}
     for task in TASKS:
         with tempfile.TemporaryDirectory() as cache:
             results["first run"][task] = in_fresh_process(task, cache)
             results["cold"][task] = in_fresh_process(task, cache)
     model = paper_model("B27")
-    hopf = model.hopf()
-    window = dict(speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE)
-    continue_cycles(model, hopf, progress=False, **window)
-    clock = time.perf_counter()
-    branch = continue_cycles(model, hopf, progress=False, **window)
-    results["warm"] = {"branch": time.perf_counter() - clock, "legs": legs(model, hopf, window)}
-    stats = profiled(lambda: continue_cycles(model, hopf, progress=False, **window))
-    results["profile"], results["steps"] = by_function(stats), by_step(stats)
-    numbers.paper_curve("LPC"), numbers.paper_curve("PD")  # compiled and cached: the next runs are warm
-    results["warm"]["fold curve"] = curve_legs(model, special_point("LPC", 1), "CPC")
-    results["warm"]["flip curve"] = curve_legs(model, numbers._start_of(numbers.parameter_set("paper"), "PD"),
-                                               "LPPD")
-    results["auto07p"] = auto07p_times(model, branch, quick)
+    results["warm"], span, results["profile"], results["steps"] = warm_record(model, model.hopf())
+    results["auto07p"] = auto07p_record(model, span, quick)
     return results
-
-
-def auto07p_times(model, branch, quick: bool) -> dict | None:
-    sys.path.insert(0, str(HERE))
-    import auto07p
-
-    if not auto07p.available():
-        return None
-    theirs = auto07p.continue_cycles(model, branch.points[3], speed_kmh=(100.0, 170.0))
-    out = {"branch": theirs.seconds, "special": theirs.special}
-    if not quick:
-        for kind, name in (("LPC", "fold curve"), ("PD", "flip curve")):
-            curve = auto07p.wheelset_locus(theirs, kind)
-            out[name] = {"seconds": curve.seconds, "points": curve.points, "special": curve.special}
-    return out
 
 
 def report(results: dict) -> None:
     print(f"machine: {results['machine']} ({results['date']})")
     first, cold, warm = results["first run"]["branch"], results["cold"]["branch"], results["warm"]
     auto = results.get("auto07p") or {}
-    print(f"§5.1 branch (Hopf point, five special points): first run {first['seconds']:.2f} s, cold "
-          f"{cold['seconds']:.2f} s, warm {warm['branch']:.2f} s" +
-          (f"; AUTO-07p {auto['branch']:.2f} s (warm/AUTO {warm['branch'] / auto['branch']:.2f}, "
-           f"cold/AUTO {cold['seconds'] / auto['branch']:.2f})" if auto else ""))
-    for name in first["phases"]:
-        print(f"  {name:50s} first run {first['phases'][name]:6.2f} s   cold {cold['phases'][name]:6.2f} s")
-    matcont = sum(MATCONT_SECONDS[name] for name in warm["legs"])
-    print(f"  the whole route against MATCONT's {matcont:.1f} s: first run {matcont / first['seconds']:.1f} ×, "
-          f"cold {matcont / cold['seconds']:.0f} ×, warm {matcont / warm['branch']:.0f} × faster")
-    for step, seconds, share in results["steps"]:
-        print(f"  {step:56s} {seconds:6.3f} s {share:5.0%}")
-    for name, seconds in warm["legs"].items():
-        print(f"  {name:28s} warm {seconds:7.3f} s   MATCONT {MATCONT_SECONDS[name]:6.1f} s   "
-              f"ratio {MATCONT_SECONDS[name] / seconds:6.0f} ×")
-    for curve, leg in (("fold curve", "CPC1 → CPC2 (fold curve)"), ("flip curve", "LPPD1 → LPPD2 (flip curve)")):
-        ours = warm[curve]
-        theirs = auto.get(curve)
-        print(f"{curve}: whole curve in the box {ours['whole curve']:.2f} s ({ours['points']} points)" +
-              (f"; AUTO-07p {theirs['seconds']:.2f} s ({theirs['points']} points), ratio "
-               f"{theirs['seconds'] / ours['whole curve']:.1f} ×" if theirs else ""))
-        print(f"  {leg:28s} warm {ours['leg']:7.3f} s   MATCONT {MATCONT_SECONDS[leg]:6.1f} s   "
-              f"ratio {MATCONT_SECONDS[leg] / ours['leg']:6.0f} ×")
-    print(f"fold and flip curves with the branch: first run {results['first run']['curves']['seconds']:.2f} s, "
-          f"cold {results['cold']['curves']['seconds']:.2f} s")
+    print(f"span {SPAN_KMH} km/h: first run {first['seconds']:.2f} s, cold {cold['seconds']:.2f} s, "
+          f"warm {warm['span']['seconds']:.2f} s")
+    if auto:
+        a = auto["span"]
+        print(f"  AUTO-07p: whole call {a['whole call']:.2f} s (start-up {a['start-up']:.2f} s, continuation "
+              f"{a['continuation']:.2f} s); warm/continuation {warm['span']['seconds'] / a['continuation']:.2f}, "
+              f"cold/whole {cold['seconds'] / a['whole call']:.2f}, first run/whole {first['seconds'] / a['whole call']:.2f}")
+    print(f"§5.1 branch: warm {warm['branch']:.2f} s; legs {warm['legs']}")
+    for name in ("fold curve", "flip curve"):
+        ours, theirs = warm[name], auto.get(name)
+        print(f"{name}: ours {ours['whole curve']:.2f} s ({ours['points']} points), leg {ours['leg']:.2f} s"
+              + (f"; AUTO-07p whole {theirs['whole call']:.2f} s, continuation {theirs['continuation']:.2f} s "
+                 f"({theirs['points']} points)" if theirs else ""))
 
 
 def main() -> None:

@@ -9,6 +9,7 @@ fails if it asks the network for anything, logs a console error, shows raw
 Markdown (pipe tables, ``$…$``), has a table or output wider than its column
 at 1300 px, or an image that does not decode.
 """
+import re
 import shutil
 import subprocess
 import sys
@@ -24,8 +25,10 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 VIEWPORT = {"width": 1300, "height": 900}
 TOC = yaml.safe_load((ROOT / "_toc.yml").read_text())
-PAGES = [TOC["root"]] + [entry["file"] for entry in TOC["chapters"]]
+PAGES = [TOC["root"]] + [entry["file"] for part in TOC["parts"] for entry in part["chapters"]]
 SLIDERS = ["book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2"]
+EXERCISES = ["book/toy_model", "book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2",
+             "book/beyond_the_paper"]
 SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static/*", "book/_ext/*.py",
            "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
 
@@ -139,15 +142,45 @@ def test_page_reads_well_offline(browser, html, page_name):
 
 @pytest.mark.parametrize("page_name", SLIDERS)
 def test_slider_changes_the_figure(browser, html, page_name):
+    """The first frame shows without a click; the arrow keys, the slider and the next button move it."""
     with Offline(browser, html / f"{page_name}.html") as view:
-        player = view.page.locator("div.animation").first
+        player = view.page.locator("div.frame-player").first
         slider = player.locator("input[type=range]").first
         frame = player.locator("img").first
+        assert frame.evaluate("img => img.complete && img.naturalWidth > 0"), f"{page_name}: no first frame"
         before = frame.get_attribute("src")
-        slider.evaluate("s => { s.value = s.max; s.dispatchEvent(new Event('input')); "
-                        "s.dispatchEvent(new Event('change')); }")
-        view.page.wait_for_timeout(300)
+        slider.focus()
+        view.page.keyboard.press("ArrowRight")
+        assert frame.get_attribute("src") != before, f"the arrow key on {page_name}'s slider did not move it"
+        player.locator("button[title=next]").click()
+        assert player.locator("output").text_content().startswith("3 /"), f"{page_name}: next did not advance"
+        slider.evaluate("s => { s.value = s.max; s.dispatchEvent(new Event('input')); }")
         assert frame.get_attribute("src") != before, f"moving the slider in {page_name} did not change the figure"
+
+
+@pytest.mark.parametrize("page_name", EXERCISES)
+def test_exercises_render_with_their_solutions_hidden_until_opened(browser, html, page_name):
+    with Offline(browser, html / f"{page_name}.html") as view:
+        exercises, solutions = view.page.locator("div.exercise"), view.page.locator("div.solution")
+        assert exercises.count() >= 3 and solutions.count() >= 3, f"{page_name}: fewer than three exercises"
+        for k in range(solutions.count()):
+            body = solutions.nth(k).locator(":scope > section").first
+            assert not body.is_visible(), f"{page_name}: solution {k + 1} is shown before it is opened"
+        first = solutions.first
+        first.locator("button.toggle-button").first.click()
+        first.locator(":scope > section").first.wait_for(state="visible", timeout=3000)
+
+
+def test_every_glossary_and_citation_link_resolves(html):
+    """Each link into the glossary or the bibliography names an anchor that page has."""
+    anchors = {name: set(re.findall(r'id="([^"]+)"', (html / "book" / f"{name}.html").read_text()))
+               for name in ("glossary", "bibliography")}
+    seen = {"glossary": 0, "bibliography": 0}
+    for page in (html / "book").glob("*.html"):
+        for name, anchor in re.findall(r'href="(glossary|bibliography)\.html#([^"]+)"', page.read_text()):
+            assert anchor in anchors[name], f"{page.name} links to {name}#{anchor}, which does not exist"
+            seen[name] += 1
+    assert seen["glossary"] > 100 and seen["bibliography"] >= 5, seen
 
 
 def test_reproduction_report_lists_every_number(browser, html):

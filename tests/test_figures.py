@@ -63,3 +63,16 @@ def test_fig6_diagram_labels_do_not_overlap():
     assert figures.text_overlaps(fig) == []
     assert {t.get_text() for t in fig.findobj(matplotlib.text.Annotation)} == {"T₁⁺", "T₂⁻", "T₃⁺", "CPC₁", "CPC₂"}
     plt.close(fig)
+
+
+def test_explorer_controls_drive_the_computation():
+    """Moving a control of the live explorer recomputes: switching to Type A changes the summary it prints."""
+    from wheelset.reproduction.explore import explorer
+
+    box = explorer()
+    family, row = box.children[0].children
+    before = box.children[2].value
+    family.value = "A"
+    after = box.children[2].value
+    assert before != after and "λ_A1" in after
+    assert all(s.style.description_width == "initial" for s in (*box.children[1].children, row))

@@ -29,13 +29,13 @@ def test_ci_runs_the_browser_tests_even_when_the_unit_tests_fail():
     shell_options = [line.split("#")[0] for line in ci if line.startswith("set ")]
     (command,) = [c for c in readme_commands() if "pytest" in c]
     group = command[command.index("{"):]
-    fake = 'python() { echo "ran $*" >> calls; [ "${*: -1}" = tests/test_browser.py ]; }'
+    fake = 'python() { echo "ran $*" >> calls; [ "${*: -1}" = tests/test_jupyterlab.py ]; }'
     script = "\n".join(shell_options + [fake, group])
     with tempfile.TemporaryDirectory() as tmp:
         done = subprocess.run(["bash", "-c", script], cwd=tmp)
         calls = (Path(tmp) / "calls").read_text().splitlines()
     assert done.returncode != 0, "a failing unit-test part must fail the command"
-    assert len(calls) == 2 and calls[1].endswith("tests/test_browser.py")
+    assert len(calls) == 2 and calls[1].endswith("tests/test_browser.py tests/test_jupyterlab.py")
 
 
 def test_the_book_does_not_read_an_environment_inside_the_clone(tmp_path):

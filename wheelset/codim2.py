@@ -29,8 +29,9 @@ from .continuation import SpecialCycle, progress_bar
 from .model import F11, SPEED, SpeedAndCreep, WheelsetModel
 from .numerics import hopf as generic_hopf
 from .numerics.checks import interval, whole
-from .numerics.errors import NumericsError
 from .numerics.curves import FlipCurveProblem, FoldCurveProblem
+from .numerics.errors import NumericsError
+from .numerics.events import ParameterValue
 from .numerics.kinds import Kind
 from .numerics.normal_form import second_lyapunov_coefficient
 from .numerics.results import Branch, CurvePoint as GenericCurvePoint, SpecialCurvePoint, Status, recast
@@ -39,7 +40,7 @@ from .numerics.tensors import contract
 from .numerics.torus import TorusCurveProblem
 from .numerics.tracking import DEFAULT_SETTINGS
 from .numerics.tracking import track as track_curve
-from .units import f11_range, keywords_only, ms_to_kmh, n_to_mn, speed_range
+from .units import f11_range, keywords_only, kmh_to_ms, mn_to_n, ms_to_kmh, n_to_mn, speed_range
 
 __all__ = ["CurvePoint", "GeneralisedHopf", "HopfCurvePoint", "SpecialPoint", "crossings", "hopf_curve",
            "nearest_point", "track"]
@@ -109,10 +110,28 @@ def _label(model, indices, keywords, segments: int):
     return label
 
 
+CONVERSIONS = {"speed_kmh": kmh_to_ms, "f11_mn": mn_to_n}
+"""From the unit a keyword says to the field's SI value (a shape parameter is dimensionless)."""
+
+
+def _user_points(user_points: dict, keywords) -> tuple:
+    """``events.ParameterValue`` for each value of ``user_points = {keyword: values}`` (in the keyword's unit)."""
+    unknown = set(user_points) - set(keywords)
+    if unknown:
+        raise TypeError(f"user_points names {sorted(unknown)}, which is not free on this curve (free: {keywords})")
+    return tuple(ParameterValue(keywords.index(k), CONVERSIONS.get(k, float)(v))
+                 for k, values in user_points.items() for v in np.atleast_1d(values))
+
+
 @keywords_only("speed_kmh", "f11_mn", keep=2)
 def track(model: WheelsetModel, special_point: SpecialCycle, *, settings: ContinuationSettings | None = None,
-          segments: int = 1, progress: bool | None = None, callback=None, **ranges) -> Branch:
-    """The curve of ``special_point``'s kind (LPC, PD or NS of cycles) in the two parameters of ``ranges``."""
+          segments: int = 1, progress: bool | None = None, callback=None, user_points: dict | None = None,
+          **ranges) -> Branch:
+    """The curve of ``special_point``'s kind (LPC, PD or NS of cycles) in the two parameters of ``ranges``.
+
+    ``user_points = {keyword: values}`` marks where the curve passes those values (``Kind.UZ``, as AUTO's
+    UZR), e.g. ``user_points={"f11_mn": (1.0, 1.8)}``: points to compare with another code.
+    """
     if not isinstance(model, WheelsetModel):
         raise TypeError(f"model must be a WheelsetModel, got {type(model).__name__}")
     if not isinstance(special_point, SpecialCycle) or special_point.kind not in CURVES:
@@ -126,14 +145,15 @@ def track(model: WheelsetModel, special_point: SpecialCycle, *, settings: Contin
     label = _label(model, indices, keywords, segments)
     bar = progress_bar(progress, settings.max_points, label, f"{special_point.kind} curve")
     curve = track_curve(CURVES[special_point.kind], model.flow, special_point.orbit, indices, bounds,
-                        settings=settings, segments=segments, callback=callback, progress=bar, label=label)
+                        settings=settings, segments=segments, callback=callback, progress=bar, label=label,
+                        events=_user_points(user_points or {}, keywords))
     curve.points = [recast(p, CurvePoint) for p in curve.points]
     curve.special = [replace(recast(s, SpecialPoint), keywords=keywords) for s in curve.special]
     return curve
 
 
 def nearest_point(curve, speed_kmh: float, f11_mn: float) -> int:
-    """The index of the point of ``curve`` nearest (``speed_kmh``, ``f11_mn``), by |Δv| (km/h) + |Δf11| (MN)."""
+    """The index of the point of ``curve`` nearest (``speed_kmh``, ``f11_mn``), by ``|Δv|`` (km/h) + ``|Δf11|`` (MN)."""
     return int(np.argmin([abs(p.speed_kmh - speed_kmh) + abs(p.f11_mn - f11_mn) for p in curve.points]))
 
 

@@ -4,7 +4,7 @@
 born at a Hopf point by shooting (``numerics.cycles`` over the loop of
 ``numerics.palc``).  The result is a ``numerics.Branch`` of ``Cycle`` points
 (``.speed_kmh``, ``.speed`` in m/s, ``.f11_mn``, ``.period`` (s),
-``.amplitude`` (max |y|, m), ``.multipliers``, ``.stable``, ``.orbit``) and
+``.amplitude`` (max ``|y|``, m), ``.multipliers``, ``.stable``, ``.orbit``) and
 ``SpecialCycle`` points (also ``.kind``, a ``Kind``; ``.coefficient`` in
 MATCONT's convention, see ``numerics.periodic_normal_form``;
 ``.coefficient_invariant``; ``.converged``; ``.bracket_kmh``; ``.index``),

@@ -217,7 +217,7 @@ class WheelsetModel:
     # --- time simulation -------------------------------------------------------------------------------------------
     @keywords_only("speed_kmh", "f11_mn", "x0", "settle", "tail")
     def ramp(self, *, speed_kmh, x0, f11_mn=None, settle: float = 60.0, tail: float = 5.0):
-        """A quasi-static ramp: the attractor's max |y| (m) at each value in turn, of the speed (``speed_kmh`` a
+        """A quasi-static ramp: the attractor's max ``|y|`` (m) at each value in turn, of the speed (``speed_kmh`` a
         sequence, km/h) or of f11 (``f11_mn`` a sequence, MN, at the one speed ``speed_kmh``).
 
         Each run lasts ``settle`` seconds and starts where the previous one ended, as on a test rig whose speed
@@ -240,11 +240,11 @@ class WheelsetModel:
     @keywords_only("speed_kmh", "speed", "t_end", keep=1)
     def simulate(self, x0, *, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
                  max_displacement: float | None = None, **at):
-        """Integrate from ``x0`` for ``t_end`` > 0 seconds with scipy's LSODA (keywords as ``parameter_vector``).
+        """Integrate from ``x0`` for ``t_end`` > 0 seconds with ODEPACK's LSODA (keywords as ``parameter_vector``).
 
-        A different integrator from the shooting's own (an independent check).  Returns scipy's solution
-        object; ``.t`` and ``.y`` sample ``samples`` times.  With ``max_displacement`` (m) the run stops where
-        |y| first reaches it: ``.status`` is then 1 and ``.t_events[0]`` holds the time.
+        A different integrator from the shooting's own (an independent check).  Returns a result with scipy's
+        names (``numerics.simulation.simulate``); ``.t`` and ``.y`` sample ``samples`` times.  With ``max_displacement`` (m) the run stops where
+        ``|y|`` first reaches it: ``.status`` is then 1 and ``.t_events[0]`` holds the time.
         """
         bound = None if max_displacement is None else (0, positive(max_displacement, "max_displacement", "m"))
         return simulation.simulate(self.field, check_state(x0), self.parameter_vector(**at), t_end, samples=samples,

@@ -14,7 +14,9 @@ The public names, by layer (each module's docstring says the equation or method 
   ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``);
 * equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
   (``normal_form``, ``periodic_normal_form``);
-* time simulation, by an independent integrator: ``simulate``, ``stepped_ramp`` (``simulation``);
+* time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``
+  (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations:
+  ``lyapunov_exponents``, ``LyapunovSpectrum`` (``lyapunov``);
 * errors: ``NumericsError`` and its subclasses (``errors``).
 """
 from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
@@ -27,21 +29,22 @@ from .field import SymbolicVectorField, VectorField
 from .flow import Flow
 from .hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
 from .kinds import Kind
+from .lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .palc import continuation
 from .problem import ContinuationProblem, Evaluation, State
 from .progress import ProgressBar
 from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, SpecialCycle, Status
 from .settings import ContinuationSettings, Predictor
 from .shooting import PeriodicOrbit, Shooting
-from .simulation import Ramp, simulate, stepped_ramp
+from .simulation import Ramp, poincare_section, simulate, stepped_ramp
 from .torus import TorusCurveProblem
 from .tracking import track
 
 __all__ = ["Branch", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
            "CurvePoint", "CurveScales", "CyclePoint", "Evaluation", "Event", "FlipCurveProblem", "Flow",
-           "FoldCurveProblem", "HopfPoint", "IntegrationError", "Kind", "NormalFormError", "NotSimpleHopfError",
-           "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "Predictor", "ProgressBar", "Scales",
-           "Ramp", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State", "Status",
-           "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation", "cycle_at",
-           "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "switch_at_flip",
-           "simulate", "stepped_ramp", "switch_at_symmetry_breaking", "track"]
+           "FoldCurveProblem", "HopfPoint", "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError",
+           "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "Predictor", "ProgressBar",
+           "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State",
+           "Status", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
+           "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
+           "poincare_section", "simulate", "stepped_ramp", "switch_at_flip", "switch_at_symmetry_breaking", "track"]

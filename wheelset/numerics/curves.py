@@ -196,7 +196,7 @@ class CurveProblem(ContinuationProblem):
         The segments were integrated along directions ``d_i`` (the last accepted
         point's null vector, see the module docstring); ``v`` is the current
         one, and its projection ``v ≈ α d`` carries the scale (the bordered
-        solve normalises v by ⟨c, v⟩ = 1, not by |v|).
+        solve normalises v by ⟨c, v⟩ = 1, not by ``|v|``).
         """
         n, m = self.n, self.m
         d = np.array([s.direction for s in segments]).ravel()

@@ -162,7 +162,7 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return Evaluation(np.array(u, dtype=float), residual, jacobian, CycleData(self.shooting, points, period, p, runs))
 
     def residual_norm(self, residual) -> float:
-        """The residual with the states divided by their scales and the phase row by |f| (rule 8)."""
+        """The residual with the states divided by their scales and the phase row by ``|f|`` (rule 8)."""
         n, m = self.shooting.dim, self.shooting.segments
         scaled = residual[:n * m] / np.tile(self.state_scale, m)
         f_scale = np.linalg.norm(self.flow.rhs(self.reference, self.base)) if self.reference is not None else 1.0

@@ -1,4 +1,4 @@
-"""The exceptions of the generic layer, in one hierarchy, so that a caller catches what it means.
+"""The exceptions of the generic layer, in one hierarchy, so that a caller catches what it means::
 
     NumericsError
     ├── ConvergenceError        an iteration did not converge

@@ -213,7 +213,7 @@ class NeimarkSacker(Event):
         return complex_pairs(without(multipliers, self.critical))
 
     def value(self, problem, state) -> float:
-        """|μ|² − 1 of the complex pair nearest the unit circle; NaN without a complex pair."""
+        """``|μ|² − 1`` of the complex pair nearest the unit circle; NaN without a complex pair."""
         pairs = self.pairs(problem, state)
         if pairs.size == 0:
             return np.nan

@@ -10,12 +10,21 @@
   at r = 0 has, by Guckenheimer & Holmes's formula (their eq. 3.4.11, derived by hand, independently of the
   general normal-form formula), a = [f_xxx + f_xyy + g_xxy + g_yyy]/16 + [f_xy(f_xx + f_yy) − g_xy(g_xx + g_yy)
   − f_xx g_xx + f_yy g_yy]/(16ω), the coefficient of ṙ = a r³ in polar coordinates, and MATCONT's Re c1 = 2a.
+* ``ToyHunting``: ẋ = xg − yw, ẏ = yg + xw with g = μ + ℓ1ρ + ℓ2ρ² − ρ³, w = ω + kρ, ρ = x² + y², the toy of
+  the book's interlude: every cycle, fold, multiplier and period in closed form (its docstring).
+* ``lorenz``: Lorenz's system ẋ = σ(y − x), ẏ = x(ρ − z) − y, ż = xy − βz, whose divergence is the constant
+  −(σ + 1 + β): the sum of its Lyapunov exponents is exactly that (at σ = 10, ρ = 28, β = 8/3 the largest is
+  0.9056 and the smallest −14.5723; Sprott, *Chaos and Time-Series Analysis*, 2003).
 * ``half_twist``: around the unit circle of (x, y), a plane that turns by half a revolution per revolution,
   growing at ``rate`` with a cubic term ``c``: the multiplier −e^{2π·rate}; rate = μ gives a flip at μ = 0 whose
   map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c itself.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
 import sympy as sp
 
 from .field import SymbolicVectorField
@@ -45,6 +54,12 @@ def exact_cusp(k: float = 0.5) -> SymbolicVectorField:
     rho = x ** 2 + y ** 2
     g, omega = beta1 + beta2 * rho + sp.Rational(3, 2) * rho ** 2 - rho ** 3, 1 + k * (rho - sp.Rational(1, 2))
     return SymbolicVectorField([x * g - y * omega, y * g + x * omega], (x, y), (beta1, beta2))
+
+
+def lorenz() -> SymbolicVectorField:
+    """Lorenz's system above; parameters (σ, ρ, β)."""
+    sigma, rho, beta = sp.symbols("sigma rho beta")
+    return SymbolicVectorField([sigma * (y - x), x * (rho - z) - y, x * y - beta * z], (x, y, z), (sigma, rho, beta))
 
 
 def half_twist(rate, c: float, parameters) -> SymbolicVectorField:
@@ -87,3 +102,65 @@ def planar_hopf(omega: float, f_coefficients, g_coefficients) -> tuple[SymbolicV
             - d(f, x, x) * d(g, x, x) + d(f, y, y) * d(g, y, y)) / (16 * omega))
     field = SymbolicVectorField([r * x - omega * y + f, omega * x + r * y + g], (x, y), (r,))
     return field, a
+
+
+@dataclass(frozen=True)
+class ToyHunting:
+    """A planar normal form with the shape of §5.1, every answer in closed form; parameters (μ, ℓ1).
+
+    In polar coordinates ṙ = r g(ρ), θ̇ = ω + kρ with g = μ + ℓ1ρ + ℓ2ρ² − ρ³ and ρ = r², so ρ̇ = 2ρ g(ρ) does
+    not depend on θ:
+
+    * the origin has the eigenvalues μ ± iω: a Hopf point at μ = 0 with Re c1 = 2ℓ1 (MATCONT's normalisation;
+      ṙ = r(μ + ℓ1 r²) + …), supercritical for ℓ1 < 0;
+    * a cycle of radius r = √ρ exists where g(ρ) = 0, i.e. at μ = ρ³ − ℓ2ρ² − ℓ1ρ (``cycle_mu``), with period
+      T = 2π/(ω + kρ) and non-trivial Floquet multiplier exp(2ρ g'(ρ) T), g' = ℓ1 + 2ℓ2ρ − 3ρ² (``multiplier``);
+    * folds of cycles where also g'(ρ) = 0: ρ = (ℓ2 ± √(ℓ2² + 3ℓ1))/3 (``fold_rhos``); with ℓ2 > 0 and
+      −ℓ2²/3 < ℓ1 < −ℓ2²/4 both lie at μ > 0, above a supercritical Hopf point, and two stable cycles coexist
+      between them (the S of §5.1);
+    * the two folds meet in a cusp at ℓ1 = −ℓ2²/3, ρ = ℓ2/3, μ = ℓ2³/27 (``cusp``); at ℓ1 = 0 the Hopf point
+      changes type (a generalised Hopf point).
+    """
+
+    l2: float = 3.0
+    omega: float = 1.0
+    k: float = 0.5
+
+    @cached_property
+    def field(self) -> SymbolicVectorField:
+        """The field, parameters (μ, ℓ1)."""
+        mu, l1 = sp.symbols("mu l1")
+        rho = x ** 2 + y ** 2
+        g = mu + l1 * rho + sp.nsimplify(self.l2) * rho ** 2 - rho ** 3
+        w = sp.nsimplify(self.omega) + sp.nsimplify(self.k) * rho
+        return SymbolicVectorField([x * g - y * w, y * g + x * w], (x, y), (mu, l1))
+
+    def g(self, rho, mu, l1):
+        """The radial rate g(ρ): ṙ = r g."""
+        return mu + l1 * rho + self.l2 * rho ** 2 - rho ** 3
+
+    def cycle_mu(self, rho, l1):
+        """The μ at which the cycle x² + y² = ρ exists."""
+        return rho ** 3 - self.l2 * rho ** 2 - l1 * rho
+
+    def period(self, rho):
+        """T = 2π/(ω + kρ)."""
+        return 2 * np.pi / (self.omega + self.k * rho)
+
+    def multiplier(self, rho, l1):
+        """The non-trivial Floquet multiplier of the cycle x² + y² = ρ: exp(2ρ g'(ρ) T)."""
+        slope = l1 + 2 * self.l2 * rho - 3 * rho ** 2
+        return np.exp(2 * rho * slope * self.period(rho))
+
+    def fold_rhos(self, l1) -> np.ndarray:
+        """ρ of the folds of cycles (g = g' = 0), the smaller first; none beyond the cusp."""
+        disc = self.l2 ** 2 + 3 * l1
+        if disc < 0:
+            return np.array([])
+        roots = (self.l2 + np.array([-1.0, 1.0]) * np.sqrt(disc)) / 3
+        return roots[roots > 0]
+
+    def cusp(self) -> tuple[float, float, float]:
+        """(μ, ℓ1, ρ) of the cusp of cycles, where the two folds meet."""
+        rho = self.l2 / 3
+        return rho ** 3, -self.l2 ** 2 / 3, rho

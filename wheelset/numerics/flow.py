@@ -11,6 +11,7 @@ from finite differences.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -37,37 +38,34 @@ class FlowResult:
     z2: np.ndarray | None
     """Second variation along ``direction``: φ_xx[v, v]."""
     energy: float | None
-    """∫₀ᵀ |φ_x v|² dt."""
+    """∫₀ᵀ ``|φ_x v|``² dt."""
     steps: int
     """Accepted steps of the integrator."""
     peak: float | None
-    """Largest |x_c| along the way for the tracked component (cubic Hermite estimate)."""
+    """Largest ``|x_c|`` along the way for the tracked component (cubic Hermite estimate)."""
     peak_time: float | None
     """When the peak was reached."""
 
 
-@dataclass(frozen=True)
 class _Layout:
-    """Where each block of the augmented state starts, for n states, k sensitivities and the chosen blocks."""
+    """Where each block of the augmented state starts, for n states, k sensitivities and the chosen blocks.
 
-    n: int
-    monodromy: bool
-    sensitivities: int
-    direction: bool
+    Made once per combination (``_layout``): the flow's hot loop reuses it, with its identity block.
+    """
 
-    @property
-    def size(self) -> int:
-        return self.n * (1 + self.n * self.monodromy + self.sensitivities) + (2 * self.n + 1) * self.direction
+    def __init__(self, n: int, monodromy: bool, sensitivities: int, direction: bool):
+        self.n, self.monodromy, self.sensitivities, self.direction = n, monodromy, sensitivities, direction
+        self.size = n * (1 + n * monodromy + sensitivities) + (2 * n + 1) * direction
+        self.template = np.zeros(self.size)
+        if monodromy:
+            self.template[n:n + n * n] = np.eye(n).ravel()
 
     def initial(self, x0, direction) -> np.ndarray:
-        n, y = self.n, np.zeros(self.size)
+        """The augmented state at t = 0: x0, the identity for the monodromy, zero sensitivities, the direction."""
+        n, y = self.n, self.template.copy()
         y[:n] = x0
-        offset = n
-        if self.monodromy:
-            y[offset:offset + n * n] = np.eye(n).ravel()
-            offset += n * n
-        offset += n * self.sensitivities
         if self.direction:
+            offset = n + n * n * self.monodromy + n * self.sensitivities
             y[offset:offset + n] = direction
         return y
 
@@ -85,6 +83,11 @@ class _Layout:
             z1, z2 = y[offset:offset + n].copy(), y[offset + n:offset + 2 * n].copy()
             energy = float(y[offset + 2 * n])
         return y[:n].copy(), M, S, z1, z2, energy
+
+
+@lru_cache(maxsize=None)
+def _layout(n: int, monodromy: bool, sensitivities: int, direction: bool) -> _Layout:
+    return _Layout(n, monodromy, sensitivities, direction)
 
 
 class Flow:
@@ -121,7 +124,7 @@ class Flow:
         ``monodromy`` adds ∂φ/∂x0; ``sensitivities`` (parameter indices) adds
         ∂φ/∂p_k for each; ``direction`` (a vector v) adds φ_x v, φ_xx[v, v]
         and ∫|φ_x v|²; ``track`` (a component index) records the largest
-        |x_track| along the way.  Raises ``IntegrationError`` if the
+        ``|x_track|`` along the way.  Raises ``IntegrationError`` if the
         integrator gives up.
         """
         duration = non_negative(duration, "the integration time (duration)")
@@ -129,7 +132,7 @@ class Flow:
         if ks.size and (ks.min() < 0 or ks.max() >= self.npar):
             raise ValueError(f"sensitivity indices {ks.tolist()} outside 0..{self.npar - 1}")
         x0 = vector(x0, self.dim, "x0")
-        layout = _Layout(self.dim, bool(monodromy), int(ks.size), direction is not None)
+        layout = _layout(self.dim, bool(monodromy), int(ks.size), direction is not None)
         start = layout.initial(x0, None if direction is None else np.asarray(direction, dtype=float))
         out, steps, ok, peak, peak_time = self.compiled.integrate(
             start, duration, np.asarray(p, dtype=float), ks, layout.monodromy, layout.direction,

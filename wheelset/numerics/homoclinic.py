@@ -14,7 +14,11 @@ own size:
 
 (``W`` the problem's metric of the state), after the period has grown by a
 factor ``growth`` since the branch began.  x* is found by Newton's method on
-``f(x) = 0`` from the slowest point of the sampled orbit.
+``f(x) = 0`` from the slowest point of the sampled orbit.  The orbit is first
+sampled coarsely (``COARSE`` points, cheap enough for every point of a branch),
+and finely (``SAMPLES``) only where the coarse distance is within ``MARGIN`` of
+the threshold: sampled uniformly in time, an orbit near a saddle puts most of its
+samples near it, where it is slow, so the coarse distance is already close.
 """
 from __future__ import annotations
 
@@ -32,7 +36,11 @@ DISTANCE = 4e-3
 GROWTH = 1.5
 """Default factor by which the period must have grown since the start of the branch before the test runs."""
 SAMPLES = 200
-"""Points sampled along the computed part of the orbit."""
+"""Points sampled along the computed part of the orbit, for the distance the branch's end reports."""
+COARSE = 40
+"""Points of the first, coarse sampling."""
+MARGIN = 10.0
+"""The coarse distance below ``MARGIN`` times the threshold calls for the fine sampling."""
 
 
 @dataclass(frozen=True)
@@ -73,11 +81,13 @@ def equilibrium_near(flow: Flow, start, parameters, iterations: int = 30, tolera
     return None
 
 
-def approach(flow: Flow, orbit: PeriodicOrbit, span: float, weights) -> Approach | None:
-    """The equilibrium the orbit passes closest to (from its slowest sampled point), or None if Newton finds none."""
-    states = sample(flow, orbit, span)
+def approach(flow: Flow, orbit: PeriodicOrbit, span: float, weights, samples: int = SAMPLES,
+             iterations: int = 30) -> Approach | None:
+    """The equilibrium the orbit passes closest to (from its slowest sampled point), or None if Newton finds none
+    in ``iterations``."""
+    states = sample(flow, orbit, span, samples)
     speeds = np.array([np.linalg.norm(flow.rhs(x, orbit.parameters)) for x in states])
-    x_star = equilibrium_near(flow, states[int(np.argmin(speeds))], orbit.parameters)
+    x_star = equilibrium_near(flow, states[int(np.argmin(speeds))], orbit.parameters, iterations)
     if x_star is None:
         return None
     offsets = np.sqrt(((states - x_star) ** 2 * np.asarray(weights)).sum(axis=1))
@@ -98,8 +108,12 @@ class HomoclinicStop:
         first_period = points[0].period
         if point.period < self.growth * first_period:
             return None
-        found = approach(self.flow, point.orbit, self.problem.shooting.span(point.period),
-                         self.problem.weights[:self.flow.dim])
+        span, weights = self.problem.shooting.span(point.period), self.problem.weights[:self.flow.dim]
+        # Near a saddle Newton converges in a few steps from the slowest point; far from one it need not.
+        coarse = approach(self.flow, point.orbit, span, weights, COARSE, iterations=8)
+        if coarse is None or coarse.distance >= MARGIN * self.distance:
+            return None
+        found = approach(self.flow, point.orbit, span, weights)
         if found is None or found.distance >= self.distance:
             return None
         where = self.problem.describe(self.problem.pack(point.orbit))

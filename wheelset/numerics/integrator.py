@@ -13,7 +13,7 @@ y' = p x``, so that this module runs, and is tested, as it is.
     s_k' = f_x s_k + f_pk, s_k(0) = 0       sensitivities to the chosen parameters p_k
     z1' = f_x z1,          z1(0) = v        a directional first variation
     z2' = f_x z2 + D²f[z1, z1], z2(0) = 0   its second variation, D²φ[v, v]
-    e'  = |z1|²,           e(0) = 0         for L²-normalising eigenfunctions
+    e'  = ``|z1|``²,           e(0) = 0         for L²-normalising eigenfunctions
 
 each block switched on at run time, with Hairer's step-size control (the
 5th- and 3rd-order error estimators combined, factor limits 0.2 and 10,
@@ -115,7 +115,7 @@ def augmented(y, p, ks, mono, direc, out, FJ, Fp, d2v):
 
 @numba.njit(cache=True)
 def hermite_extremum(y0, y1, f0, f1, h):
-    """Largest |p(s)| of the cubic Hermite interpolant on one step, and where (fraction of h)."""
+    """Largest ``|p(s)|`` of the cubic Hermite interpolant on one step, and where (fraction of h)."""
     best = abs(y1)
     where = 1.0
     if f0 * f1 > 0.0:
@@ -188,7 +188,7 @@ def trial_step(y, h, p, ks, mono, direc, K, tmp, ynew, FJ, Fp, d2v):
 
 @numba.njit(cache=True)
 def integrate(y0, T, p, ks, mono, direc, track, rtol, atol, max_steps):
-    """DOP853 over [0, T] (T ≥ 0). Returns (y(T), accepted steps, ok, max |x_track|, its time)."""
+    """DOP853 over [0, T] (T ≥ 0). Returns (y(T), accepted steps, ok, max ``|x_track|``, its time)."""
     size = y0.shape[0]
     y = y0.copy()
     K = np.zeros((_STAGES + 1, size))

@@ -120,7 +120,7 @@ def second_lyapunov_coefficient(A: np.ndarray, B, C, D, E, rtol: float = 1e-6) -
     """MATCONT's second Lyapunov coefficient ``l2 = Re G32 / 12`` at a generalised Hopf (Bautin) point.
 
     Kuznetsov, SIAM J. Numer. Anal. 36 (1999), and MATCONT's ``nf_GH``: with
-    ``q, p`` normalised as above and ``B .. E`` the 2nd–5th derivative forms,
+    ``q, p`` normalised as above and ``B .. E`` the 2nd–5th derivative forms::
 
         h20 = (2iω − A)⁻¹ B(q,q),  h11 = −A⁻¹ B(q,q̄),
         h30 = (3iω − A)⁻¹ [C(q,q,q) + 3B(q,h20)],

@@ -132,7 +132,7 @@ class PoincareMap:
 
 
 def critical_vectors(A: np.ndarray, multiplier: float, flow_direction: np.ndarray):
-    """Right and left eigenvectors of P' for the eigenvalue nearest ``multiplier``, ⟨w, v⟩ = 1, |v| = 1.
+    """Right and left eigenvectors of P' for the eigenvalue nearest ``multiplier``, ⟨w, v⟩ = 1, ``|v|`` = 1.
 
     P' maps the flow direction to 0; that trivial eigenvalue is never the critical one.
     """

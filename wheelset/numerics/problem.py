@@ -36,7 +36,7 @@ class State:
     tangent: np.ndarray
     """Unit tangent in the weighted norm, oriented along the direction of continuation."""
     evaluation: Evaluation
-    """The corrector's last evaluation (within the anticipation limit of ``u``; ``palc.correct``)."""
+    """The corrector's last evaluation (within the anticipation limit of ``u``; ``corrector.correct``)."""
 
 
 class ContinuationProblem:
@@ -49,7 +49,7 @@ class ContinuationProblem:
        problem (the loop evaluates trial points it then rejects); where ``F`` cannot be evaluated it raises
        ``errors.CorrectorFailure`` (or ``errors.IntegrationError``), and the loop shortens its step;
     4. ``point(evaluation, u)``: the result object for an accepted ``u`` (``evaluation`` is its corrector's
-       last, at most ``palc.ANTICIPATION_LIMIT`` tolerances from ``u``);
+       last, at most ``corrector.ANTICIPATION_LIMIT`` tolerances from ``u``);
     5. ``special_point(located, kind, coefficients, message)``: the result object for a located event
        (``located`` a ``locate.Located``; ``coefficients`` the pair of ``Event.coefficients``), a frozen
        dataclass with an ``index`` field, which the loop sets to where the point lies on the curve (the

@@ -75,7 +75,7 @@ class CyclePoint:
     """Value of the continued parameter."""
     period: float
     amplitude: float
-    """max |x_c| along the orbit, for the problem's amplitude component."""
+    """max ``|x_c|`` along the orbit, for the problem's amplitude component."""
     multipliers: np.ndarray = field(repr=False)
     """Floquet multipliers, from the monodromy of the corrector's last evaluation: within about
     1e3 Newton tolerances of the cycle, so accurate to about 1e-6 of the spectral radius on a

@@ -82,7 +82,7 @@ class PeriodicOrbit:
 
     @property
     def trivial_multiplier_error(self) -> float:
-        """|μ − 1| for the multiplier closest to 1 (a check of the computation)."""
+        """``|μ − 1|`` for the multiplier closest to 1 (a check of the computation)."""
         return float(np.min(np.abs(self.multipliers - 1.0)))
 
     @property
@@ -222,7 +222,7 @@ class Shooting:
         return np.array(points)
 
     def amplitude(self, points, period: float, p, runs, component: int) -> float:
-        """max |x_component| along the orbit, from the peaks the integrator tracked in ``runs``.
+        """max ``|x_component|`` along the orbit, from the peaks the integrator tracked in ``runs``.
 
         The tracked peak is a cubic Hermite estimate; it is refined by
         integrating to its time and taking one Newton step on

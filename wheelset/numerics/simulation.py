@@ -1,7 +1,9 @@
-"""Time simulation of a field, by an integrator independent of the shooting's own: scipy's LSODA.
+"""Time simulation of a field, by an integrator independent of the shooting's own: ODEPACK's LSODA.
 
 ``simulate`` integrates ``x' = f(x, p)`` from a state, with the field's exact Jacobian, and can stop where
-one component first reaches a bound.  ``stepped_ramp`` does what a test rig does whose speed is stepped:
+one component first reaches a bound.  ``poincare_section`` records where a trajectory crosses a hyperplane
+``x_c = level`` in one direction: the iterates of a Poincaré map, or, over a range of a parameter, an orbit
+diagram.  ``stepped_ramp`` does what a test rig does whose speed is stepped:
 it holds each value of one parameter for a settling time, starting where the last run ended, and reports
 the amplitude reached over the last ``tail`` of each; stepped up and then down it exposes hysteresis where
 two attractors coexist.  (A continuous ramp would delay each jump, by the slow passage through the
@@ -10,39 +12,94 @@ bifurcation; stepping and settling measures the attractor at each value.)
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import odeint, solve_ivp
+from scipy.optimize import OptimizeResult
 
 from .checks import index, positive, vector, whole
 from .errors import IntegrationError
 
-__all__ = ["Ramp", "simulate", "stepped_ramp"]
+__all__ = ["Ramp", "poincare_section", "simulate", "stepped_ramp"]
+
+
+MAX_STEPS_BETWEEN_SAMPLES = 10_000_000
+"""LSODA's step limit between two output times (ODEPACK's default, 500, is too few for sparse samples)."""
+
+CHUNK_SAMPLES = 256
+"""With a bound, the run is integrated this many samples at a time, so that it can stop where the bound is met."""
+
+GUARD = 0.02
+"""A chunk whose motion comes within this fraction of the bound (between samples, by cubic Hermite interpolation
+of the samples and their derivatives) is integrated again with the exact terminal event."""
 
 
 def simulate(field, x0, parameters, t_end: float, *, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,
              bound: tuple[int, float] | None = None):
-    """Integrate from ``x0`` for ``t_end`` > 0 at ``parameters``; scipy's solution object (``.t``, ``.y``
-    sample ``samples`` times).  With ``bound = (component, value)`` the run stops where |x_component| first
-    reaches ``value``: ``.status`` is then 1 and ``.t_events[0]`` holds the time.  Raises ``IntegrationError``
+    """Integrate from ``x0`` for ``t_end`` > 0 at ``parameters`` with LSODA (ODEPACK's, through
+    ``scipy.integrate.odeint``, which runs its steps in Fortran) and the field's exact Jacobian.
+
+    Returns a result with scipy's names: ``.t`` and ``.y`` sample ``samples`` times; ``.status`` is 0, or 1
+    where ``bound = (component, value)`` stopped the run at the first time ``|x_component|`` reached ``value``
+    (then ``.t_events[0]`` and ``.y_events[0]`` hold that time and state, located by scipy's ``solve_ivp`` event on the chunk where it
+    happens, and ``.t``, ``.y`` end before it); ``.nfev`` counts evaluations.  Raises ``IntegrationError``
     if LSODA fails."""
     x0 = vector(x0, field.dim, "x0")
     t_end = positive(t_end, "t_end", "seconds")
     samples = whole(samples, "samples", minimum=2)
     p = np.asarray(parameters, dtype=float)
-    result = solve_ivp(lambda t, x: field.rhs(x, p), (0.0, t_end), x0, method="LSODA",
-                       jac=lambda t, x: field.jacobian(x, p), events=None if bound is None else _reaching(field, bound),
-                       t_eval=np.linspace(0.0, t_end, samples), rtol=rtol, atol=atol)
-    if result.status < 0:
-        raise IntegrationError(f"time integration failed at parameters {p}: {result.message}")
-    return result
+    reached = None if bound is None else _reaching(field, bound)
+    times = np.linspace(0.0, t_end, samples)
+    states, nfev, start = [x0[None, :]], 0, 0
+    while start < samples - 1:
+        stop = samples - 1 if reached is None else min(start + CHUNK_SAMPLES, samples - 1)
+        chunk = times[start:stop + 1]
+        y, info = odeint(lambda x, t: field.rhs(x, p), states[-1][-1], chunk, Dfun=lambda x, t: field.jacobian(x, p),
+                         rtol=rtol, atol=atol, full_output=True, mxstep=MAX_STEPS_BETWEEN_SAMPLES)
+        if info["message"] != "Integration successful.":
+            raise IntegrationError(f"time integration failed near t = {chunk[-1]:g} at parameters {p}: {info['message']}")
+        nfev += int(info["nfe"][-1])
+        if reached is not None and _comes_near(field, p, chunk, y, reached):
+            exact = solve_ivp(lambda t, x: field.rhs(x, p), (chunk[0], chunk[-1]), y[0], method="LSODA",
+                              jac=lambda t, x: field.jacobian(x, p), events=reached, t_eval=chunk, rtol=rtol, atol=atol)
+            if exact.status < 0:
+                raise IntegrationError(f"time integration failed at parameters {p}: {exact.message}")
+            nfev += exact.nfev
+            if exact.status == 1:
+                states.append(exact.y.T[1:])
+                return _result(times, np.concatenate(states), 1, exact.t_events, exact.y_events, nfev)
+        states.append(y[1:])
+        start = stop
+    none = None if reached is None else [np.empty(0)]
+    return _result(times, np.concatenate(states), 0, none, None if reached is None else [np.empty((0, field.dim))],
+                   nfev)
+
+
+def _result(times, states, status, t_events, y_events, nfev):
+    message = ("A termination event occurred." if status == 1
+               else "The solver successfully reached the end of the integration interval.")
+    return OptimizeResult(t=times[:len(states)], y=states.T, status=status, t_events=t_events, y_events=y_events,
+                          nfev=nfev, message=message, success=True)
+
+
+def _comes_near(field, p, times, states, reached) -> bool:
+    """Whether the motion between the samples (cubic Hermite) comes within ``GUARD`` of the bound."""
+    component, value = reached.bound
+    slopes = np.array([field.rhs(x, p)[component] for x in states])
+    h = np.diff(times)
+    s = np.linspace(0.0, 1.0, 9)[:, None]
+    y0, y1, d0, d1 = states[:-1, component], states[1:, component], slopes[:-1] * h, slopes[1:] * h
+    between = ((2 * s**3 - 3 * s**2 + 1) * y0 + (s**3 - 2 * s**2 + s) * d0 + (-2 * s**3 + 3 * s**2) * y1
+               + (s**3 - s**2) * d1)
+    return bool(np.abs(between).max() >= (1 - GUARD) * value)
 
 
 def _reaching(field, bound):
-    """The terminal event of |x_component| reaching ``value``, for ``bound = (component, value)``."""
+    """The terminal event of ``|x_component|`` reaching ``value``, for ``bound = (component, value)``."""
     component, value = index(bound[0], field.dim, "the bound's component"), positive(bound[1], "the bound's value")
 
     def reached(t, x):
         return abs(x[component]) - value
     reached.terminal = True
+    reached.bound = (component, value)
     return reached
 
 
@@ -52,7 +109,7 @@ class Ramp:
     def __init__(self, values, amplitudes, final_states):
         self.values = np.asarray(values, dtype=float)
         self.amplitudes = np.asarray(amplitudes, dtype=float)
-        """max |x_component| over the last ``tail`` seconds at each value."""
+        """max ``|x_component|`` over the last ``tail`` seconds at each value."""
         self.final_states = np.asarray(final_states, dtype=float)
 
     def __repr__(self) -> str:
@@ -76,3 +133,41 @@ def stepped_ramp(field, x0, parameters, parameter_index: int, values, *, settle:
         x = run.y[:, -1]
         finals.append(x)
     return Ramp(values, amplitudes, finals)
+
+
+def poincare_section(field, x0, parameters, *, component: int, level: float = 0.0, crossings: int,
+                     transient: float = 0.0, upward: bool = True, max_time: float | None = None,
+                     rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
+    """The states where the trajectory from ``x0`` crosses ``x_component = level`` (upward, or downward), after
+    ``transient`` seconds: ``crossings`` rows, the iterates of the Poincaré map of that section.
+
+    Each crossing is located by LSODA's event finder to its tolerances.  Raises ``IntegrationError`` if fewer
+    crossings happen before ``max_time`` (default: no limit but LSODA's own).
+    """
+    component = index(component, field.dim, "component")
+    crossings = whole(crossings, "crossings", minimum=1)
+    p = np.asarray(parameters, dtype=float)
+    x = vector(x0, field.dim, "x0")
+    if transient > 0:
+        x = simulate(field, x, p, positive(transient, "transient", "seconds"), samples=2, rtol=rtol,
+                     atol=atol).y[:, -1]
+
+    def section(t, state):
+        return state[component] - level
+    section.direction = 1.0 if upward else -1.0
+    # The spans grow from a short one, so that a few crossings cost a few periods, not a long fixed span.
+    found, clock, chunk = [], 0.0, 1.0
+    limit = np.inf if max_time is None else positive(max_time, "max_time", "seconds")
+    while len(found) < crossings:
+        if clock >= limit:
+            raise IntegrationError(f"only {len(found)} of {crossings} crossings of x[{component}] = {level:g} "
+                                   f"in {limit:g} s at parameters {p}")
+        span = min(chunk, limit - clock)
+        result = solve_ivp(lambda t, s: field.rhs(s, p), (0.0, span), x, method="LSODA",
+                           jac=lambda t, s: field.jacobian(s, p), events=section, rtol=rtol, atol=atol)
+        if result.status < 0:
+            raise IntegrationError(f"time integration failed at parameters {p}: {result.message}")
+        # A start on the section is not a crossing.
+        found.extend(y for t, y in zip(result.t_events[0], result.y_events[0]) if clock > 0 or t > 0)
+        x, clock, chunk = result.y[:, -1], clock + span, 2 * chunk
+    return np.array(found[:crossings])

@@ -217,15 +217,7 @@ def sensitivities(base: Parameters, ids, evaluate, workers: int = 1) -> list[Sen
                 out[i] = np.nan
         return out
 
-    if workers > 1:
-        import multiprocessing
-
-        global _JOB
-        _JOB = job
-        with multiprocessing.get_context("fork").Pool(workers) as pool:
-            results = pool.map(_run_job, jobs)
-    else:
-        results = [job(task) for task in jobs]
+    results = _map(job, jobs, workers)
     moved = {(i, task): result[i] for task, result in zip(jobs, results) for i in ids}
     return [Sensitivity(i, direction, values[i], (moved[i, (direction, 1.0)] - moved[i, (direction, -1.0)]) / (2 * PROBE))
             for direction in DIRECTIONS for i in ids]
@@ -235,8 +227,21 @@ _JOB = None
 
 
 def _run_job(task):
-    # A forked worker finds the closure of ``sensitivities`` here (closures do not pickle).
+    # A forked worker finds the closure it runs here (closures do not pickle).
     return _JOB(task)
+
+
+def _map(job, tasks, workers: int) -> list:
+    """``[job(t) for t in tasks]``, in ``workers`` forked processes when more than one (each inherits what this
+    one has computed)."""
+    if workers <= 1:
+        return [job(task) for task in tasks]
+    import multiprocessing
+
+    global _JOB
+    _JOB = job
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        return pool.map(_run_job, tasks)
 
 
 def spread(shifts) -> float:
@@ -250,6 +255,9 @@ def route(parameters: Parameters) -> list[tuple[Kind, float]]:
     return [(s.kind, s.speed_kmh) for s in section51(parameters)]
 
 
-def route_scan(base: Parameters, sizes=(-1.0, -0.5, 0.5, 1.0)) -> list[tuple[str, float, list]]:
-    """The route with each soft direction moved by each of ``sizes`` uncertainties: [(direction, size, route)]."""
-    return [(direction, size, route(perturbed(base, direction, size))) for direction in DIRECTIONS for size in sizes]
+def route_scan(base: Parameters, sizes=(-1.0, -0.5, 0.5, 1.0), workers: int = 1) -> list[tuple[str, float, list]]:
+    """The route with each soft direction moved by each of ``sizes`` uncertainties: [(direction, size, route)],
+    computed in ``workers`` processes as ``sensitivities`` is."""
+    tasks = [(direction, size) for direction in DIRECTIONS for size in sizes]
+    routes = _map(lambda task: route(perturbed(base, *task)), tasks, workers)
+    return [(direction, size, found) for (direction, size), found in zip(tasks, routes)]

@@ -1,17 +1,18 @@
 """Explorations for readers: precomputed slider frames (static HTML) and a live ipywidgets explorer.
 
-The frames are matplotlib animations exported with ``to_jshtml``: a
-self-contained JavaScript player with a slider, so the rendered book needs no
-kernel and no network.  ``explorer()`` is the live version for Jupyter.
+The frames are PNG images in a self-contained HTML player with a slider
+(``PLAYER``), so the rendered book needs no kernel and no network.  ``explorer()`` is the live version for Jupyter.
 """
 from __future__ import annotations
 
-import re
+import base64
+import html
+import io
+import json
 import textwrap
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.animation import FuncAnimation
 
 from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
@@ -22,16 +23,41 @@ from . import figures
 
 FRAME_DPI = 72
 
-# matplotlib's player draws its buttons with Font Awesome from a CDN; the book
-# must work offline, so the icons become characters that every font has.
-ICONS = {"fa-fast-backward": "|◀", "fa-fast-forward": "▶|", "fa-minus": "−", "fa-pause": "||",
-         "fa-play fa-flip-horizontal": "◀", "fa-play": "▶", "fa-plus": "+",
-         "fa-step-backward": "‹", "fa-step-forward": "›"}
+PLAYER = """<div class="animation frame-player" data-frames='{frames}'>
+<img src="{first}" alt="{alt}" style="max-width:100%">
+<div class="frame-controls">
+<button type="button" title="previous" onclick="var s=this.parentNode.querySelector('input');s.stepDown();s.dispatchEvent(new Event('input'))">‹</button>
+<button type="button" title="play or pause" onclick="{play}">▶</button>
+<button type="button" title="next" onclick="var s=this.parentNode.querySelector('input');s.stepUp();s.dispatchEvent(new Event('input'))">›</button>
+<input type="range" min="0" max="{last}" value="0" step="1" aria-label="frame" style="width:60%" oninput="{show}"
+ onkeydown="if(/^(Arrow|Page|Home|End)/.test(event.key))event.stopPropagation()">
+<output>1 / {count}</output>
+</div>
+</div>"""
+"""A frame player that keeps no state outside its own elements: each control's handler finds the player
+from itself, so it works wherever the HTML is shown (the static book; JupyterLab, which attaches cells
+lazily, so that a script run when the output is created may find no element), the first frame shows
+without any script, and the slider takes the arrow keys as any range input does (it keeps them from
+JupyterLab's notebook, which would otherwise move to the next cell)."""
+
+SHOW = ("var p=this.closest('.frame-player');p.querySelector('img').src=JSON.parse(p.dataset.frames)[this.value];"
+        "p.querySelector('output').textContent=(+this.value+1)+' / '+(+this.max+1)")
+PLAY = ("var p=this.closest('.frame-player'),s=p.querySelector('input');if(p.timer){clearInterval(p.timer);"
+        "p.timer=null;this.textContent='▶'}else{this.textContent='❚❚';p.timer=setInterval(function(){"
+        "s.value=(+s.value+1)%(+s.max+1);s.dispatchEvent(new Event('input'))},{interval})}")
 
 
-def _offline(html: str) -> str:
-    html = re.sub(r"<link[^>]*font-awesome[^>]*>", "", html)
-    return re.sub(r'<i class="fa ([^"]*)"></i>', lambda m: ICONS[m.group(1)], html)
+def _player(fig, update, frames: int, interval_ms: int = 600, alt: str = "frames of a figure") -> str:
+    """The figure drawn by ``update(k)`` for each of ``frames`` frames, as a self-contained HTML player."""
+    images = []
+    for k in range(frames):
+        update(k)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=FRAME_DPI)
+        images.append("data:image/png;base64," + base64.b64encode(buffer.getvalue()).decode())
+    plt.close(fig)
+    return PLAYER.format(frames=json.dumps(images), first=images[0], alt=html.escape(alt), last=frames - 1,
+                         count=frames, show=SHOW, play=PLAY.replace("{interval}", str(interval_ms)))
 
 
 def equilibrium_analysis(parameters: Parameters, conicity) -> dict:
@@ -43,13 +69,6 @@ def equilibrium_analysis(parameters: Parameters, conicity) -> dict:
                                              linear.quadratic_form(a, lam1), linear.cubic_form(a, lam2))
     return {"lambda0": lam0, "lambda2": lam2, "speed_kmh": ms_to_kmh(speed), "omega": normal_form.omega,
             "lyapunov": normal_form.lyapunov}
-
-
-def _player(fig, update, frames) -> str:
-    animation = FuncAnimation(fig, update, frames=frames, interval=600)
-    html = animation.to_jshtml(default_mode="once")
-    plt.close(fig)
-    return _offline(html)
 
 
 def conicity_frames(parameters: Parameters | None = None, frames: int = 13) -> str:
@@ -145,9 +164,11 @@ def explorer(parameters: Parameters | None = None):
 
     parameters = Parameters.paper() if parameters is None else parameters
     family = widgets.ToggleButtons(options=[("Type A (eq.23)", "A"), ("Type B (eq.24)", "B")], value="B")
-    row = widgets.IntSlider(value=1, min=1, max=4, description="Table 2 row")
-    f11_scale = widgets.FloatSlider(value=1.0, min=0.5, max=1.5, step=0.05, description="f11 × Table 1")
-    speed = widgets.FloatSlider(value=120.0, min=40.0, max=320.0, step=1.0, description="speed (km/h)")
+    # The labels are wider than ipywidgets' default of 80 px, which cuts them off.
+    labelled = {"style": {"description_width": "initial"}, "layout": {"width": "360px"}}
+    row = widgets.IntSlider(value=1, min=1, max=4, description="Table 2 row", **labelled)
+    f11_scale = widgets.FloatSlider(value=1.0, min=0.5, max=1.5, step=0.05, description="f11 × Table 1", **labelled)
+    speed = widgets.FloatSlider(value=120.0, min=40.0, max=320.0, step=1.0, description="speed (km/h)", **labelled)
     summary = widgets.HTML()
     output = widgets.Output()
 

@@ -45,23 +45,23 @@ EXPLANATIONS = {
                       "recovering_table1", "table1-last-digits"),
     "matcont-mesh": ("Not explained. A coarse MATCONT mesh was a hypothesis (MATCONT's nf_LPC formula on a fixed "
                      "mesh of 20 intervals moves b by 0.4 %), but MATCONT 7p2's own run (external) gives our b to "
-                     "5e-6 at 40 and 80 intervals, and does not locate LPC2 at 20.", "05_cycles",
+                     "5e-6 at 40 and 80 intervals, and does not locate LPC2 at 20.", "errata",
                      "cycles-coefficients"),
     "pd-normalisation": ("MATCONT's nf_PD multiplies by the pairing ⟨ŵ, v⟩ of an adjoint scaled by its 1-norm "
                          "(source cited); on our flips that gives −0.679 and −1.273, as MATCONT 7p2's own run does "
-                         "(external): the paper's −1.53 and −2.79 are 2.2 times that, unexplained.", "05_cycles",
+                         "(external): the paper's −1.53 and −2.79 are 2.2 times that, unexplained.", "errata",
                          "cycles-coefficients"),
     "s51-pd2": ("The pair PD1/PD2 lives in a sliver of the reconstruction (a tenth of the range the paper's numbers "
                 "allow r0·b or δ2 makes it vanish); ours comes at 144.16 km/h, before a third fold the paper does "
                 "not report.",
                 "05_cycles", "cycles-pd2"),
     "s5-prediction": ("A prediction of the calibrated Table 1, within how far the directions the paper's numbers "
-                      "leave soft move it (the calibration's sensitivity table).", "recovering_table1",
-                      "calibration-table"),
+                      "leave soft move it (the calibration's sensitivity table).", "table1_soft_directions",
+                      "table1-sensitivities"),
     "cpc2": ("CPC2 lies 2.1 km/h from the paper's, twice what the soft directions move it by, and a coarse mesh "
-             "does not move it: not explained.", "05b_codim2", "codim2-cpc2"),
+             "does not move it: not explained.", "errata", "codim2-cpc2"),
     "cpc-stale": ("MATCONT's published nf_CPC pairs B with a stale vector: its value then depends on where the "
-                  "cycle starts and on the mesh; the formula as meant gives ours to 8 digits.", "05b_codim2",
+                  "cycle starts and on the mesh; the formula as meant gives ours to 8 digits.", "errata",
                   "codim2-cpc-coefficient"),
     "fig7a-fourth": ("A fourth cycle (unstable, 7.3 mm) lies beyond a third fold LPC3 that the paper does not "
                      "report.", "05b_codim2", "codim2-fig7"),
