@@ -145,18 +145,24 @@ def timed(function):
 
 
 def legs(model, hopf) -> dict:
-    """Warm times up to each special point of §5.1, as differences: the legs MATCONT reports."""
+    """The warm time from the Hopf point to each special point of §5.1, as differences: the legs MATCONT reports.
+
+    One run, timed at each accepted point: a special point lies between ``points[index − 1]`` and
+    ``points[index]``, and is located in the step that accepts ``points[index]``, so its time is that point's.
+    Two points located in the same step (PD1 and PD2 can be) have a leg of 0 between them.
+    """
     from wheelset.continuation import continue_cycles
     from wheelset.numerics import ContinuationSettings
     from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
 
-    to = [0.0]
-    for k in (1, 2, 3, 4):
-        to.append(timed(lambda: continue_cycles(model, hopf, speed_kmh=SECTION51_SPEEDS_KMH,
-                                                max_amplitude=SECTION51_MAX_AMPLITUDE, progress=False,
-                                                settings=ContinuationSettings(stop_after=k)))[0])
+    accepted = []
+    start = time.perf_counter()
+    branch = continue_cycles(model, hopf, speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE,
+                             progress=False, settings=ContinuationSettings(stop_after=4),
+                             callback=lambda point: accepted.append(time.perf_counter() - start))
+    at = [0.0] + [accepted[s.index] for s in branch.special[:4]]
     names = ("Hopf → LPC1", "LPC1 → LPC2", "LPC2 → PD1", "PD1 → PD2")
-    return {name: to[k + 1] - to[k] for k, name in enumerate(names)}
+    return {name: at[k + 1] - at[k] for k, name in enumerate(names)}
 
 
 def leg_between(curve, stamps: dict, kind) -> float:
