@@ -157,19 +157,11 @@ def test_a_pair_of_close_flips_is_not_stepped_over(monkeypatch):
     assert flips() == []
 
 
-def symmetric_system():
-    """Equivariant under (x, y, z) → −(x, y, z): the circle ρ = 1 turns at ω = 1 + μ/2, and
-    ż = z(μ + (x² − y²)/2 − z²) has the multiplier e^{μT} on it: a pitchfork of cycles at μ = 0, no fold."""
-    rho = x ** 2 + y ** 2
-    omega = 1 + mu / 2
-    return SymbolicVectorField([x * (1 - rho) - omega * y, y * (1 - rho) + omega * x,
-                                z * (mu + (x ** 2 - y ** 2) / 2 - z ** 2)], (x, y, z), (mu,))
-
-
 def test_symmetry_breaking_branch_point_of_cycles():
-    flow = Flow(symmetric_system())
+    """Without the symmetry (whole periods), ``examples.Z2Pitchfork``'s pitchfork is a branch point."""
+    flow = Flow(examples.Z2Pitchfork().field)
     shooting = Shooting(flow)
-    first, second = (shooting.correct([1.0, 0.0, 0.0], 2 * np.pi, [p]) for p in (-0.3, -0.28))
+    first, second = (shooting.correct([1.0, 0.0, 0.0], 2 * np.pi, [p, 0.0]) for p in (-0.3, -0.28))
     branch = orbit_branch(flow, first, second, (-0.3, 0.3), Scales(1.0, 2 * np.pi, 0.3))
     assert [s.kind for s in branch.special] == [Kind.BP], "a multiplier through +1 without a fold is a branch point"
     (bp,) = branch.special

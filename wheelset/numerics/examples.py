@@ -15,6 +15,9 @@
 * ``lorenz``: Lorenz's system ẋ = σ(y − x), ẏ = x(ρ − z) − y, ż = xy − βz, whose divergence is the constant
   −(σ + 1 + β): the sum of its Lyapunov exponents is exactly that (at σ = 10, ρ = 28, β = 8/3 the largest is
   0.9056 and the smallest −14.5723; Sprott, *Chaos and Time-Series Analysis*, 2003).
+* ``Z2Pitchfork``: the unit circle of (x, y) turning at ω = 1 + μ/2, with ż = z(μ + κ(x² − y²)/2 − z²) + ε,
+  equivariant under S = −I when ε = 0: a symmetry-breaking pitchfork of cycles at μ = 0; the asymmetric cycles
+  by quadrature (κ = 1) or in closed form (κ = 0), and for κ = 0 the imperfect pitchfork (ε ≠ 0) in closed form.
 * ``half_twist``: around the unit circle of (x, y), a plane that turns by half a revolution per revolution,
   growing at ``rate`` with a cubic term ``c``: the multiplier −e^{2π·rate}; rate = μ gives a flip at μ = 0 whose
   map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c itself.
@@ -26,6 +29,7 @@ from functools import cached_property
 
 import numpy as np
 import sympy as sp
+from scipy.integrate import simpson
 
 from .field import SymbolicVectorField
 
@@ -164,3 +168,78 @@ class ToyHunting:
         """(μ, ℓ1, ρ) of the cusp of cycles, where the two folds meet."""
         rho = self.l2 / 3
         return rho ** 3, -self.l2 ** 2 / 3, rho
+
+
+@dataclass(frozen=True)
+class Z2Pitchfork:
+    """A symmetry-breaking pitchfork of cycles and its imperfect unfolding; parameters (μ, ε).
+
+        ẋ = x(1 − ρ) − ωy,  ẏ = y(1 − ρ) + ωx,  ż = z(μ + κ(x² − y²)/2 − z²) + ε,  ρ = x² + y²,  ω = 1 + μ/2.
+
+    The circle ρ = 1, z = 0 is a cycle of period T = 2π/ω at ε = 0, symmetric under S = −I (its half-period
+    image is −x), with the multiplier e^{μT} in z: a pitchfork of symmetric cycles at μ = 0 (H = S·φ(T/2) has
+    −1 there).  For μ > 0 the asymmetric pair z = ±ζ(t), S mapping one onto the other.
+
+    * κ ≠ 0: on the circle x² − y² = cos 2ωt, and w = z⁻² solves the linear ẇ = −2(μ + (κ/2) cos 2ωt) w + 2,
+      whose periodic solution is a quadrature (``asymmetric_z``); with ε ≠ 0 the equation is Abel's (no closed
+      form), so the imperfection is checked at κ = 0.
+    * κ = 0: z is constant on every cycle, a root of μz − z³ + ε = 0 (``imperfect_z``).  At ε = 0 the pitchfork
+      z = ±√μ; at ε ≠ 0 the connected branch (z of ε's sign) has no special point, and the other pair is born
+      at a fold at μ = 3(|ε|/2)^{2/3}, z = −sign(ε)(|ε|/2)^{1/3} (``imperfect_fold``).  The z-multiplier of a
+      cycle is e^{(μ − 3z²)T}.
+    """
+
+    kappa: float = 1.0
+
+    @cached_property
+    def field(self) -> SymbolicVectorField:
+        """The field, parameters (μ, ε)."""
+        mu, eps = sp.symbols("mu epsilon")
+        rho = x ** 2 + y ** 2
+        omega = 1 + mu / 2
+        kappa = sp.nsimplify(self.kappa)
+        return SymbolicVectorField([x * (1 - rho) - omega * y, y * (1 - rho) + omega * x,
+                                    z * (mu + kappa * (x ** 2 - y ** 2) / 2 - z ** 2) + eps], (x, y, z), (mu, eps))
+
+    symmetry = -np.eye(3)
+    """S: the field is equivariant under x → −x at ε = 0."""
+
+    @staticmethod
+    def period(mu):
+        """T = 2π/ω of every cycle on the circle."""
+        return 2 * np.pi / (1 + mu / 2)
+
+    def asymmetric_z(self, t, mu, points: int = 4001):
+        """ζ(t) > 0 of the asymmetric cycle at ε = 0, μ > 0 through (x, y) = (1, 0) at t = 0, by the periodic
+        solution of ẇ = −2a(t)w + 2 (a = μ + (κ/2)cos 2ωt, period τ = π/ω) integrated with Simpson's rule."""
+        if mu <= 0:
+            raise ValueError(f"asymmetric cycles exist for mu > 0, got mu = {mu!r}")
+        omega = 1 + mu / 2
+        tau = np.pi / omega
+
+        def A(s):
+            return mu * s + self.kappa * np.sin(2 * omega * s) / (4 * omega)
+
+        def w(t0):
+            s = np.linspace(t0 - tau, t0, points)
+            return simpson(2 * np.exp(-2 * (A(t0) - A(s))), x=s) / (1 - np.exp(-2 * A(tau)))
+
+        return np.array([1 / np.sqrt(w(t0)) for t0 in np.atleast_1d(t)])
+
+    @staticmethod
+    def imperfect_z(mu, eps) -> np.ndarray:
+        """The real roots z of μz − z³ + ε = 0 (κ = 0): the cycles' constant z at (μ, ε), ascending."""
+        roots = np.roots([-1.0, 0.0, mu, eps])
+        return np.sort(roots[np.abs(roots.imag) < 1e-9].real)
+
+    @staticmethod
+    def imperfect_fold(eps) -> tuple[float, float]:
+        """(μ, z) of the fold of the disconnected branch (κ = 0, ε ≠ 0)."""
+        if eps == 0:
+            raise ValueError("at epsilon = 0 the pitchfork is perfect: no fold")
+        root = (abs(eps) / 2) ** (1 / 3)
+        return 3 * root ** 2, -np.sign(eps) * root
+
+    def multiplier(self, mu, z):
+        """The z-multiplier e^{(μ − 3z²)T} of the cycle with constant z (κ = 0)."""
+        return np.exp((mu - 3 * z ** 2) * self.period(mu))
