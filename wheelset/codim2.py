@@ -6,8 +6,9 @@ through a special point of a branch from ``continuation.continue_cycles``,
 in both directions, until each end leaves the box, the curve closes, its
 cycles shrink to an equilibrium, or a step fails (``numerics.tracking``).
 The two free parameters are the two keywords given, in their order: any
-two of ``speed_kmh`` (km/h), ``f11_mn`` (MN) and the conicity's shape
-parameters, by name (dimensionless, e.g. ``epsilon=(0, 1)``).
+two of ``speed_kmh`` (km/h), ``f11_mn`` (MN), ``radius_difference_mm`` (mm)
+and the conicity's shape parameters, by name (dimensionless, e.g.
+``epsilon=(0, 1)``).
 
 ``hopf_curve(model, f11_mn=(lo, hi))`` samples the Hopf curve of the
 trivial equilibrium from the closed form eq.(8) (a4 and a7 are proportional
@@ -26,7 +27,7 @@ from scipy.optimize import brentq
 
 from . import linear
 from .continuation import SpecialCycle, progress_bar
-from .model import F11, SPEED, SpeedAndCreep, WheelsetModel
+from .model import F11, RADIUS_DIFFERENCE, SPEED, SpeedAndCreep, WheelsetModel
 from .numerics import hopf as generic_hopf
 from .numerics.checks import interval, whole
 from .numerics.curves import FlipCurveProblem, FoldCurveProblem
@@ -40,7 +41,8 @@ from .numerics.tensors import contract
 from .numerics.torus import TorusCurveProblem
 from .numerics.tracking import DEFAULT_SETTINGS
 from .numerics.tracking import track as track_curve
-from .units import f11_range, keywords_only, kmh_to_ms, mn_to_n, ms_to_kmh, n_to_mn, speed_range
+from .units import (f11_range, keywords_only, kmh_to_ms, m_to_mm, mm_to_m, mn_to_n, ms_to_kmh, n_to_mn,
+                    radius_difference_range, speed_range)
 
 __all__ = ["CurvePoint", "GeneralisedHopf", "HopfCurvePoint", "SpecialPoint", "crossings", "hopf_curve",
            "nearest_point", "track"]
@@ -86,22 +88,25 @@ class SpecialPoint(SpeedAndCreep, SpecialCurvePoint):
 def free_parameters(model: WheelsetModel, ranges: dict) -> tuple[tuple[int, int], tuple, tuple]:
     """The two free parameters named by the keywords of ``ranges``: (indices, bounds in SI, keywords)."""
     if len(ranges) != 2:
-        raise TypeError(f"a curve has two free parameters: give exactly two ranges among speed_kmh=, f11_mn= and "
-                        f"the conicity's shape parameters {sorted(model.shape_parameters)}; got {sorted(ranges)}")
-    known = {"speed_kmh": (SPEED, speed_range), "f11_mn": (F11, f11_range)}
+        raise TypeError(f"a curve has two free parameters: give exactly two ranges among speed_kmh=, f11_mn=, "
+                        f"radius_difference_mm= and the conicity's shape parameters {sorted(model.shape_parameters)}; "
+                        f"got {sorted(ranges)}")
+    known = {"speed_kmh": (SPEED, speed_range), "f11_mn": (F11, f11_range),
+             "radius_difference_mm": (RADIUS_DIFFERENCE, radius_difference_range)}
     known |= {name: (index, lambda value, name=name: interval(value, name)) for name, index in
               model.shape_parameters.items()}
     unknown = set(ranges) - set(known)
     if unknown:
         raise TypeError(f"unknown range {sorted(unknown)[0]}=: the free parameters of a curve are speed_kmh=, "
-                        f"f11_mn= or a shape parameter of the conicity ({sorted(model.shape_parameters) or 'none'})")
+                        f"f11_mn=, radius_difference_mm= or a shape parameter of the conicity ({sorted(model.shape_parameters) or 'none'})")
     indices = tuple(known[keyword][0] for keyword in ranges)
     bounds = tuple(known[keyword][1](value) for keyword, value in ranges.items())
     return indices, bounds, tuple(ranges)
 
 
 def _label(model, indices, keywords, segments: int):
-    names = {SPEED: lambda v: f"v = {ms_to_kmh(v):.4f} km/h", F11: lambda f: f"f11 = {n_to_mn(f):.5f} MN"}
+    names = {SPEED: lambda v: f"v = {ms_to_kmh(v):.4f} km/h", F11: lambda f: f"f11 = {n_to_mn(f):.5f} MN",
+             RADIUS_DIFFERENCE: lambda d: f"Δr0 = {m_to_mm(d):.4f} mm"}
 
     def label(u):
         n = model.field.dim * segments
@@ -110,7 +115,7 @@ def _label(model, indices, keywords, segments: int):
     return label
 
 
-CONVERSIONS = {"speed_kmh": kmh_to_ms, "f11_mn": mn_to_n}
+CONVERSIONS = {"speed_kmh": kmh_to_ms, "f11_mn": mn_to_n, "radius_difference_mm": mm_to_m}
 """From the unit a keyword says to the field's SI value (a shape parameter is dimensionless)."""
 
 

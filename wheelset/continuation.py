@@ -105,9 +105,11 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, *, speed_kmh, s
     if not lo <= hopf_point.speed <= hi:
         raise ValueError(f"the Hopf point at {hopf_point.speed_kmh:.6g} km/h lies outside speed_kmh = "
                          f"[{ms_to_kmh(lo):g}, {ms_to_kmh(hi):g}] km/h")
-    if symmetric and model.symmetry is None:
-        raise ValueError("symmetric=True needs odd equations (an even conicity): this model has none")
-    symmetry = model.symmetry if symmetric is None or symmetric else None
+    odd = model.symmetry_at(hopf_point.parameters)
+    if symmetric and odd is None:
+        raise ValueError("symmetric=True needs odd equations (an even conicity and no radius difference): "
+                         "this model has none at the Hopf point's parameters")
+    symmetry = odd if symmetric is None or symmetric else None
     settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
     problem = cycles.PeriodicOrbitProblem.for_hopf(Shooting(model.flow, segments, symmetry=symmetry), hopf_point,
                                                    coefficients=coefficients, label=describe_speed)

@@ -5,9 +5,14 @@ State ``x = (y, ẏ, ψ, ψ̇)`` (m, m/s, rad, rad/s); speed ``v`` in m/s.
     ẋ1 = x2
     ẋ2 = −a1 x1 − a2 λ(x1) x1 − a3 x2 / v + a3 x3 − F_T(x1)/m
     ẋ3 = x4
-    ẋ4 = −a4 λ(x1) x1 − a5 x3 + a6 λ(x1) x3 − a7 x4 / v
+    ẋ4 = −a4 (λ(x1) x1 + Δr₀/2) − a5 x3 + a6 λ(x1) x3 − a7 x4 / v
 
-with a1..a7 of eq.(4) and, for eq.(26), ``F_T = δ1 x1³ + δ2 x1⁵``.  The field
+with a1..a7 of eq.(4) and, for eq.(26), ``F_T = δ1 x1³ + δ2 x1⁵``.  Δr₀ (m, default 0: the paper's model)
+is a rolling-radius difference at the centred position, for asymmetric wear or mismatched wheel radii: the
+rolling-radius difference of the displaced wheelset is Δr(y) = 2λ(y)y + Δr₀ (Polach 2010; Knothe & Stichel
+2017), and it enters only the longitudinal creepages, so only the a4 term of the yaw equation.  The
+lateral a2 term (gravitational stiffness) and the a6 term come from the contact angles and the contact
+geometry's yaw moment, which a difference of radii at equal profile shape leaves as they are.  The field
 is built symbolically (sympy), so that its Jacobian and the forms B, C, ...
 are exact.  Every number in it is a run-time parameter of the field: the
 speed, the longitudinal creep coefficient f11 (a4 = 2 f11 b/(r0 J) and
@@ -30,17 +35,20 @@ import sympy as sp
 from . import linear
 from .conicity import is_even, type_b
 from .numerics import hopf as generic_hopf
+from .numerics.hopf import follow_equilibrium
 from .numerics import simulation
 from .numerics.checks import positive
 from .numerics.errors import NoCrossingError
 from .numerics.field import SymbolicVectorField
 from .numerics.flow import Flow
 from .parameters import Parameters
-from .units import f11_from, keywords_only, kmh_to_ms, ms_to_kmh, n_to_mn, speed_from, speed_range
+from .units import (f11_from, keywords_only, kmh_to_ms, m_to_mm, ms_to_kmh, n_to_mn, radius_difference_from,
+                    speed_from, speed_range)
 
 SPEED = 0
 F11 = 1
-"""Indices of the speed and of f11 in the field's parameter vector."""
+RADIUS_DIFFERENCE = 11
+"""Indices of the speed, of f11 and of Δr₀ in the field's parameter vector."""
 
 STATE_NAMES = ("y (m)", "ẏ (m/s)", "ψ (rad)", "ψ̇ (rad/s)")
 
@@ -79,8 +87,15 @@ class SpeedAndCreep:
         """The longitudinal creep coefficient, MN."""
         return n_to_mn(self.f11)
 
+    @property
+    def radius_difference_mm(self) -> float:
+        """The rolling-radius difference Δr₀ at the centred position, mm."""
+        return m_to_mm(float(self.parameters[RADIUS_DIFFERENCE]))
+
     def where(self) -> str:
-        return f"v = {self.speed_kmh:.6f} km/h, f11 = {self.f11_mn:.6g} MN"
+        offset = self.radius_difference_mm
+        return f"v = {self.speed_kmh:.6f} km/h, f11 = {self.f11_mn:.6g} MN" + (f", Δr0 = {offset:.4g} mm" if offset
+                                                                             else "")
 
 
 @dataclass(frozen=True, repr=False)
@@ -117,16 +132,16 @@ class WheelsetModel:
 
     def _build_field(self):
         x1, x2, x3, x4 = sp.symbols("x1:5", real=True)
-        v, f11, a1, a2, a3, a5, a6, g4, g7, d1, d2 = sp.symbols("v f11 a1 a2 a3 a5 a6 g4 g7 d1 d2", real=True)
+        v, f11, a1, a2, a3, a5, a6, g4, g7, d1, d2, dr0 = sp.symbols("v f11 a1 a2 a3 a5 a6 g4 g7 d1 d2 dr0", real=True)
         lam, lam_symbols, lam_values = self.conicity.parametrised(x1)
         a4, a7 = 2 * f11 * g4, 2 * f11 * g7
         rhs = [
             x2,
             -a1 * x1 - a2 * lam * x1 - a3 * x2 / v + a3 * x3 - (d1 * x1 ** 3 + d2 * x1 ** 5),
             x4,
-            -a4 * lam * x1 - a5 * x3 + a6 * lam * x3 - a7 * x4 / v,
+            -a4 * (lam * x1 + dr0 / 2) - a5 * x3 + a6 * lam * x3 - a7 * x4 / v,
         ]
-        parameters = (v, f11, a1, a2, a3, a5, a6, g4, g7, d1, d2) + lam_symbols
+        parameters = (v, f11, a1, a2, a3, a5, a6, g4, g7, d1, d2, dr0) + lam_symbols
         return SymbolicVectorField(rhs, (x1, x2, x3, x4), parameters), np.asarray(lam_values, dtype=float)
 
     @cached_property
@@ -140,6 +155,10 @@ class WheelsetModel:
         x(t + T/2) = −x(t) exist and are continued over half a period; None otherwise (eq.(27) is not even)."""
         return -np.eye(4) if is_even(self.conicity) else None
 
+    def symmetry_at(self, parameters) -> np.ndarray | None:
+        """``symmetry`` where the parameters keep it: a radius difference Δr₀ ≠ 0 breaks it."""
+        return None if parameters[RADIUS_DIFFERENCE] != 0 else self.symmetry
+
     @property
     def shape_parameters(self) -> dict[str, int]:
         """The conicity's named shape parameters (e.g. an asymmetry), by their position in the parameter vector."""
@@ -147,15 +166,19 @@ class WheelsetModel:
         return {name: self.field.parameter_index(name) for name in names}
 
     # --- the parameter vector --------------------------------------------------------------------------------------
-    @keywords_only("speed_kmh", "speed", "f11_mn", "f11")
-    def parameter_vector(self, *, speed_kmh=None, speed=None, f11_mn=None, f11=None, **shape) -> np.ndarray:
+    @keywords_only("speed_kmh", "speed", "f11_mn", "f11", "radius_difference_mm", "radius_difference")
+    def parameter_vector(self, *, speed_kmh=None, speed=None, f11_mn=None, f11=None, radius_difference_mm=None,
+                         radius_difference=None, **shape) -> np.ndarray:
         """The field's parameters at a speed (``speed_kmh=`` km/h or ``speed=`` m/s), f11 (``f11_mn=`` MN or
-        ``f11=`` N; default Table 1's) and the conicity's shape parameters by name (their defaults otherwise)."""
+        ``f11=`` N; default Table 1's), the rolling-radius difference Δr₀ (``radius_difference_mm=`` mm or
+        ``radius_difference=`` m; default 0) and the conicity's shape parameters by name (their defaults
+        otherwise)."""
         P = self.parameters
         f11_n = f11_from(f11_mn, f11)
+        offset = radius_difference_from(radius_difference_mm, radius_difference)
         g4, g7 = P.b / (P.r0 * P.J), P.b ** 2 / P.J
         physical = [speed_from(speed_kmh, speed), P.f11 if f11_n is None else f11_n, P.a1, P.a2, P.a3, P.a5, P.a6,
-                    g4, g7, self.delta1 / P.m, self.delta2 / P.m]
+                    g4, g7, self.delta1 / P.m, self.delta2 / P.m, 0.0 if offset is None else offset]
         vector = np.concatenate([physical, self._conicity_values])
         for name, value in shape.items():
             if name not in self.shape_parameters:
@@ -173,6 +196,22 @@ class WheelsetModel:
     def jacobian(self, x, **at) -> np.ndarray:
         """The Jacobian at state ``x`` (keywords as ``parameter_vector``)."""
         return self.field.jacobian(check_state(x), self.parameter_vector(**at))
+
+    @keywords_only("speed_kmh", "speed", "f11_mn")
+    def equilibrium(self, **at) -> np.ndarray:
+        """The centred equilibrium: O = 0 at Δr₀ = 0, otherwise offset (y, 0, ψ, 0), followed by Newton's method
+        from O as Δr₀ grows from 0 in ten steps (keywords as ``parameter_vector``).
+
+        The speed enters the field only through x2/v and x4/v, which vanish at an equilibrium: the offset does
+        not depend on the speed.
+        """
+        target = self.parameter_vector(**at)
+        state = np.zeros(4)
+        for fraction in np.linspace(0.1, 1.0, 10) if target[RADIUS_DIFFERENCE] else ():
+            p = target.copy()
+            p[RADIUS_DIFFERENCE] *= fraction
+            state = follow_equilibrium(self.field, state, p)
+        return state
 
     @keywords_only("speed_kmh", "speed", "f11_mn")
     def linearisation(self, **at) -> np.ndarray:
@@ -201,12 +240,15 @@ class WheelsetModel:
 
     @keywords_only("speed_kmh", "f11_mn")
     def hopf(self, *, speed_kmh=(5.0, 1000.0), f11_mn=None, **shape) -> HopfPoint:
-        """The Hopf point of O in the speed range ``speed_kmh`` (km/h), located from the eigenvalues of A0 (no
-        closed form used); ``f11_mn`` (MN) overrides Table 1's longitudinal creep coefficient."""
+        """The Hopf point of the centred equilibrium (O, or its offset at a radius difference, see
+        ``equilibrium``) in the speed range ``speed_kmh`` (km/h), located from the eigenvalues of its Jacobian
+        (no closed form used); ``f11_mn`` (MN) overrides Table 1's longitudinal creep coefficient, and
+        ``radius_difference_mm=`` and the conicity's shape parameters are passed on to ``parameter_vector``."""
         lo, hi = speed_range(speed_kmh)
         start = self.parameter_vector(speed=lo, f11_mn=f11_mn, **shape)
         try:
-            point = generic_hopf.locate_hopf(self.field, np.zeros(4), start, SPEED, (lo, hi))
+            point = generic_hopf.locate_hopf(self.field, self.equilibrium(speed=lo, f11_mn=f11_mn, **shape), start,
+                                             SPEED, (lo, hi))
         except NoCrossingError as err:
             raise NoCrossingError(
                 f"no eigenvalue of A0 crosses the imaginary axis for speed_kmh in [{ms_to_kmh(lo):g}, "

@@ -120,6 +120,33 @@ def f11_from(f11_mn=None, f11=None) -> float | None:
     return None
 
 
+RADIUS_DIFFERENCE_RANGE_M = (-0.005, 0.005)
+"""Accepted rolling-radius differences Δr₀ (m): ±5 mm, far beyond a worn or mismatched wheelset's (< 1 mm)."""
+
+
+def radius_difference_from(radius_difference_mm=None, radius_difference=None) -> float | None:
+    """Δr₀ in m from at most one of ``radius_difference_mm=`` (mm) and ``radius_difference=`` (m)."""
+    if radius_difference_mm is not None and radius_difference is not None:
+        raise TypeError("give the radius difference once: radius_difference_mm= (mm) or radius_difference= (m)")
+    if radius_difference_mm is None and radius_difference is None:
+        return None
+    name, value, unit, factor = (("radius_difference_mm", radius_difference_mm, "mm", MM_PER_M)
+                                 if radius_difference is None else ("radius_difference", radius_difference, "m", 1.0))
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number ({unit}), got {value!r}")
+    lo, hi = (factor * end for end in RADIUS_DIFFERENCE_RANGE_M)
+    if not lo <= value <= hi:
+        raise ValueError(f"{name} = {value!r} {unit} is outside the accepted {lo:g}–{hi:g} {unit} (a rolling-radius "
+                         "difference of a wheelset)")
+    return float(value) / factor
+
+
+def radius_difference_range(radius_difference_mm, name: str = "radius_difference_mm") -> tuple[float, float]:
+    """A range of Δr₀ ``(low, high)`` in mm, returned in m."""
+    low, high = interval(radius_difference_mm, name, "mm", "(0, 1)")
+    return mm_to_m(low), mm_to_m(high)
+
+
 def speed_range(speed_kmh, name: str = "speed_kmh") -> tuple[float, float]:
     """A speed range ``(low, high)`` in km/h, returned in m/s."""
     low, high = interval(speed_kmh, name, "km/h", "(100, 160)", positive_ends=True)

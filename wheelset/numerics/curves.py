@@ -110,13 +110,18 @@ class CurveScales:
     parameters: tuple[float, float]
 
     @classmethod
-    def of(cls, orbit: PeriodicOrbit, free) -> "CurveScales":
+    def of(cls, orbit: PeriodicOrbit, free, bounds=None) -> "CurveScales":
         """Sizes read off a cycle: each state component by its size on the cycle, but none below 1 % of the
         largest (a component that is zero on the cycle would otherwise weigh without bound); likewise the two
-        free parameters; the period itself."""
+        free parameters, except that one which is zero at the cycle has no size of its own and is given a tenth
+        of its range in ``bounds`` (a radius difference starting from 0 is not measured against a speed); the
+        period itself."""
         size = np.abs(orbit.points).max(axis=0)
         parameters = np.abs(orbit.parameters[list(free)])
         scales = np.maximum(parameters, 0.01 * parameters.max()) if parameters.max() > 0 else np.ones(2)
+        if bounds is not None:
+            widths = np.array([0.1 * (hi - lo) for lo, hi in bounds])
+            scales = np.where(parameters > 0, scales, widths)
         return cls(np.maximum(size, 0.01 * size.max()), float(orbit.period), tuple(float(s) for s in scales))
 
 

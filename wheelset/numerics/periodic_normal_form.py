@@ -93,6 +93,10 @@ class PoincareMap:
             g = n @ (run.x - x_star)
             step = -g / (n @ run.f)
             tau += step
+            if not tau > 0:
+                # Far from the cycle, the first crossing of the section is not near the period.
+                raise NormalFormError(f"return time to the Poincaré section: Newton left τ > 0 (τ = {tau:.3g}) from "
+                                      f"a point {np.linalg.norm(np.asarray(x) - x_star):.3g} from the cycle")
             if abs(step) < 1e-13 * tau or (abs(step) < 1e-9 * tau and abs(step) >= 0.5 * previous):
                 return tau
             previous = abs(step)

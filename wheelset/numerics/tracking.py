@@ -53,7 +53,8 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     """
     settings = (settings or DEFAULT_SETTINGS).replace(bounds=tuple(bounds), both_sides=True)
     segments = len(orbit.points) if segments is None else segments
-    problem = curve(Shooting(flow, segments), orbit.parameters, free, scales or CurveScales.of(orbit, free), **options)
+    problem = curve(Shooting(flow, segments), orbit.parameters, free, scales or CurveScales.of(orbit, free, bounds),
+                    **options)
     extra = torus_angle(orbit) if problem.extra else None
     try:
         start = problem.start(orbit, extra)
