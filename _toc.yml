@@ -12,6 +12,7 @@ parts:
   - file: book/05b_codim2
   - file: book/06_conclusions
   - file: book/beyond_the_paper
+  - file: book/beyond_asymmetric_wear
 - caption: Around the paper
   chapters:
   - file: book/explorer
