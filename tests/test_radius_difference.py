@@ -18,6 +18,8 @@ def test_at_zero_it_is_the_papers_model(extended):
     zero = extended.parameter_vector(speed_kmh=120.0, radius_difference_mm=0.0)
     assert np.array_equal(zero, extended.parameter_vector(speed_kmh=120.0))
     assert np.array_equal(extended.equilibrium(speed_kmh=120.0), np.zeros(4))
+    with pytest.raises(ValueError, match="radius_difference_mm = 0.5 mm"):
+        extended.linearisation(speed_kmh=120.0, radius_difference_mm=0.5)
 
 
 def test_offset_of_a_constant_conicity_is_the_closed_form():
@@ -25,7 +27,7 @@ def test_offset_of_a_constant_conicity_is_the_closed_form():
     x = model.equilibrium(speed_kmh=100.0, radius_difference_mm=0.8)
     y, psi = linear.offset_equilibrium(model.parameters.coefficients, 0.2, mm_to_m(0.8))
     assert x[0] == pytest.approx(y, rel=1e-12) and x[2] == pytest.approx(psi, rel=1e-12)
-    assert x[1] == 0 and x[3] == 0
+    assert abs(x[1]) < 1e-18 and abs(x[3]) < 1e-18
 
 
 @pytest.mark.parametrize("factory", [conicity.type_b_extended, lambda: conicity.type_b(0.35)])
@@ -38,8 +40,8 @@ def test_offset_of_a_nonlinear_conicity_starts_with_the_closed_form_slope(factor
 
 
 def test_the_offset_does_not_depend_on_the_speed(extended):
-    states = [extended.equilibrium(speed_kmh=v, radius_difference_mm=0.5) for v in (50.0, 150.0, 300.0)]
-    assert np.abs(np.diff(states, axis=0)).max() < 1e-15
+    states = np.array([extended.equilibrium(speed_kmh=v, radius_difference_mm=0.5) for v in (50.0, 150.0, 300.0)])
+    assert np.abs(np.diff(states, axis=0)).max() < 1e-12 * np.abs(states).max()
     assert np.linalg.norm(extended.rhs(states[0], speed_kmh=80.0, radius_difference_mm=0.5)) < 1e-12
 
 

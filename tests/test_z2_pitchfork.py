@@ -69,8 +69,8 @@ def test_the_switch_lands_on_the_asymmetric_pair_mapped_by_s(pitchfork):
 def test_the_asymmetric_cycles_follow_the_quadrature_along_the_branch(pitchfork):
     z2, flow, _, sbp = pitchfork
     branch = asymmetric_branch(flow, sbp, 1.0)
-    assert all(p.parameter > -1e-9 for p in branch.points), "supercritical: the pair exists for μ > 0"
-    assert all(p.stable for p in branch.points[3:]), "and is stable"
+    assert all(p.parameter > sbp.parameter - 1e-9 for p in branch.points), "supercritical: the pair exists for μ > 0"
+    assert all(p.stable for p in branch.points if p.parameter > 0.01), "and is stable"
     for mu in (0.05, 0.15, 0.25):
         orbit = z_at(flow, branch, mu)
         assert abs(orbit.state[2]) == pytest.approx(z2.asymmetric_z(phase(orbit.state, mu), mu)[0], abs=1e-8)

@@ -30,17 +30,18 @@ def jacobian_at_origin(a, lam0: float, speed: float) -> np.ndarray:
 def offset_equilibrium(a, lam0: float, radius_difference: float) -> tuple[float, float]:
     """(y, ψ) of the equilibrium with a rolling-radius difference Δr₀ (m), for the linear conicity λ ≡ λ0.
 
-    At rest ẋ2 = ẋ4 = 0: a3ψ = (a1 + a2λ0)y from the lateral equation, and the yaw equation
-    −a4(λ0 y + Δr₀/2) − (a5 − a6λ0)ψ = 0 then gives
+    At rest ẋ2 = ẋ4 = 0.  The lateral equation gives a3ψ = (a1 + a2λ0)y + a2Δr₀/2, and the yaw equation
+    −a4(λ0 y + Δr₀/2) − (a5 − a6λ0)ψ = 0 then
 
-        y = −(a4 Δr₀/2) / (a4λ0 + (a5 − a6λ0)(a1 + a2λ0)/a3),
+        y = −(Δr₀/2)(a4 + (a5 − a6λ0)a2/a3) / (a4λ0 + (a5 − a6λ0)(a1 + a2λ0)/a3).
 
-    smaller than pure rolling's −Δr₀/(2λ0) by the lateral stiffness's share.  Exact without F_T for a constant λ; for any λ(y) and F_T it is the
-    slope dy/dΔr₀ at Δr₀ = 0 (the terms λ'(0)y² and F_T are of second order and higher).
+    Exact without F_T for a constant λ; for any λ(y) and F_T it is the slope dy/dΔr₀ at Δr₀ = 0 (the terms
+    λ'(0)y² and F_T are of second order and higher).
     """
     a1, a2, a3, a4, a5, a6, a7 = a
-    y = -(a4 * radius_difference / 2) / (a4 * lam0 + (a5 - a6 * lam0) * (a1 + a2 * lam0) / a3)
-    return y, (a1 + a2 * lam0) * y / a3
+    yaw = a5 - a6 * lam0
+    y = -(radius_difference / 2) * (a4 + yaw * a2 / a3) / (a4 * lam0 + yaw * (a1 + a2 * lam0) / a3)
+    return y, ((a1 + a2 * lam0) * y + a2 * radius_difference / 2) / a3
 
 
 def quadratic_form(a, lam1: float):

@@ -3,16 +3,17 @@
 State ``x = (y, ẏ, ψ, ψ̇)`` (m, m/s, rad, rad/s); speed ``v`` in m/s.
 
     ẋ1 = x2
-    ẋ2 = −a1 x1 − a2 λ(x1) x1 − a3 x2 / v + a3 x3 − F_T(x1)/m
+    ẋ2 = −a1 x1 − a2 (λ(x1) x1 + Δr₀/2) − a3 x2 / v + a3 x3 − F_T(x1)/m
     ẋ3 = x4
     ẋ4 = −a4 (λ(x1) x1 + Δr₀/2) − a5 x3 + a6 λ(x1) x3 − a7 x4 / v
 
 with a1..a7 of eq.(4) and, for eq.(26), ``F_T = δ1 x1³ + δ2 x1⁵``.  Δr₀ (m, default 0: the paper's model)
 is a rolling-radius difference at the centred position, for asymmetric wear or mismatched wheel radii: the
 rolling-radius difference of the displaced wheelset is Δr(y) = 2λ(y)y + Δr₀ (Polach 2010; Knothe & Stichel
-2017), and it enters only the longitudinal creepages, so only the a4 term of the yaw equation.  The
-lateral a2 term (gravitational stiffness) and the a6 term come from the contact angles and the contact
-geometry's yaw moment, which a difference of radii at equal profile shape leaves as they are.  The field
+2017).  It enters wherever the model's λ(x1)x1 stands for Δr/2: in the longitudinal creepages (the a4 term,
+2 f11 b·Δr/(2 r0)) and in the axle's roll angle Δr/(2b), which tilts the load W (the a2 term, a2 = W/(m b)).
+The a6 term, the yaw moment W b λ ψ of the contact geometry, depends on the yawed contact angles, not on the
+radii, and is unchanged.  The field
 is built symbolically (sympy), so that its Jacobian and the forms B, C, ...
 are exact.  Every number in it is a run-time parameter of the field: the
 speed, the longitudinal creep coefficient f11 (a4 = 2 f11 b/(r0 J) and
@@ -137,7 +138,7 @@ class WheelsetModel:
         a4, a7 = 2 * f11 * g4, 2 * f11 * g7
         rhs = [
             x2,
-            -a1 * x1 - a2 * lam * x1 - a3 * x2 / v + a3 * x3 - (d1 * x1 ** 3 + d2 * x1 ** 5),
+            -a1 * x1 - a2 * (lam * x1 + dr0 / 2) - a3 * x2 / v + a3 * x3 - (d1 * x1 ** 3 + d2 * x1 ** 5),
             x4,
             -a4 * (lam * x1 + dr0 / 2) - a5 * x3 + a6 * lam * x3 - a7 * x4 / v,
         ]
@@ -197,10 +198,10 @@ class WheelsetModel:
         """The Jacobian at state ``x`` (keywords as ``parameter_vector``)."""
         return self.field.jacobian(check_state(x), self.parameter_vector(**at))
 
-    @keywords_only("speed_kmh", "speed", "f11_mn")
+    @keywords_only("speed_kmh", "speed", "f11_mn", "radius_difference_mm")
     def equilibrium(self, **at) -> np.ndarray:
-        """The centred equilibrium: O = 0 at Δr₀ = 0, otherwise offset (y, 0, ψ, 0), followed by Newton's method
-        from O as Δr₀ grows from 0 in ten steps (keywords as ``parameter_vector``).
+        """The equilibrium near O: O = 0 itself at Δr₀ = 0, otherwise offset (y, 0, ψ, 0), followed by Newton's
+        method from O as Δr₀ grows from 0 in ten steps (keywords as ``parameter_vector``).
 
         The speed enters the field only through x2/v and x4/v, which vanish at an equilibrium: the offset does
         not depend on the speed.
@@ -215,8 +216,14 @@ class WheelsetModel:
 
     @keywords_only("speed_kmh", "speed", "f11_mn")
     def linearisation(self, **at) -> np.ndarray:
-        """A0 of eq.(4): the Jacobian at the trivial equilibrium O (keywords as ``parameter_vector``)."""
-        return self.field.jacobian(np.zeros(4), self.parameter_vector(**at))
+        """A0 of eq.(4): the Jacobian at the trivial equilibrium O (keywords as ``parameter_vector``).
+
+        O is an equilibrium only without a radius difference: for Δr₀ ≠ 0 take ``jacobian(equilibrium(...))``."""
+        p = self.parameter_vector(**at)
+        if p[RADIUS_DIFFERENCE]:
+            raise ValueError(f"A0 is the Jacobian at O, which is no equilibrium at radius_difference_mm = "
+                             f"{m_to_mm(p[RADIUS_DIFFERENCE]):g} mm: use jacobian(equilibrium(...), ...)")
+        return self.field.jacobian(np.zeros(4), p)
 
     @keywords_only("speed_kmh", "speed", "f11_mn")
     def eigenvalues(self, **at) -> np.ndarray:
@@ -240,7 +247,7 @@ class WheelsetModel:
 
     @keywords_only("speed_kmh", "f11_mn")
     def hopf(self, *, speed_kmh=(5.0, 1000.0), f11_mn=None, **shape) -> HopfPoint:
-        """The Hopf point of the centred equilibrium (O, or its offset at a radius difference, see
+        """The Hopf point of the equilibrium near O (O itself, or its offset at a radius difference, see
         ``equilibrium``) in the speed range ``speed_kmh`` (km/h), located from the eigenvalues of its Jacobian
         (no closed form used); ``f11_mn`` (MN) overrides Table 1's longitudinal creep coefficient, and
         ``radius_difference_mm=`` and the conicity's shape parameters are passed on to ``parameter_vector``."""
@@ -251,7 +258,7 @@ class WheelsetModel:
                                              SPEED, (lo, hi))
         except NoCrossingError as err:
             raise NoCrossingError(
-                f"no eigenvalue of A0 crosses the imaginary axis for speed_kmh in [{ms_to_kmh(lo):g}, "
+                f"no eigenvalue of the Jacobian at the equilibrium crosses the imaginary axis for speed_kmh in [{ms_to_kmh(lo):g}, "
                 f"{ms_to_kmh(hi):g}] km/h (leading real part from {err.values[0]:.4g} to {err.values[1]:.4g} 1/s); "
                 "widen speed_kmh", err.values) from None
         return HopfPoint(point.state, point.parameters, point.parameter_index, point.normal_form, point.transversality)

@@ -185,8 +185,7 @@ class Z2Pitchfork:
       form), so the imperfection is checked at κ = 0.
     * κ = 0: z is constant on every cycle, a root of μz − z³ + ε = 0 (``imperfect_z``).  At ε = 0 the pitchfork
       z = ±√μ; at ε ≠ 0 the connected branch (z of ε's sign) has no special point, and the other pair is born
-      at a fold at μ = 3(|ε|/2)^{2/3}, z = −sign(ε)(|ε|/2)^{1/3} (``imperfect_fold``).  The z-multiplier of a
-      cycle is e^{(μ − 3z²)T}.
+      at a fold at μ = 3(|ε|/2)^{2/3}, z = −sign(ε)(|ε|/2)^{1/3} (``imperfect_fold``).
     """
 
     kappa: float = 1.0
@@ -230,7 +229,8 @@ class Z2Pitchfork:
     def imperfect_z(mu, eps) -> np.ndarray:
         """The real roots z of μz − z³ + ε = 0 (κ = 0): the cycles' constant z at (μ, ε), ascending."""
         roots = np.roots([-1.0, 0.0, mu, eps])
-        return np.sort(roots[np.abs(roots.imag) < 1e-9].real)
+        # Near the fold two real roots come out of np.roots with imaginary parts of order √(rounding).
+        return np.sort(roots[np.abs(roots.imag) < 1e-6].real)
 
     @staticmethod
     def imperfect_fold(eps) -> tuple[float, float]:
@@ -239,7 +239,3 @@ class Z2Pitchfork:
             raise ValueError("at epsilon = 0 the pitchfork is perfect: no fold")
         root = (abs(eps) / 2) ** (1 / 3)
         return 3 * root ** 2, -np.sign(eps) * root
-
-    def multiplier(self, mu, z):
-        """The z-multiplier e^{(μ − 3z²)T} of the cycle with constant z (κ = 0)."""
-        return np.exp((mu - 3 * z ** 2) * self.period(mu))
