@@ -17,6 +17,8 @@ The public names, by layer (each module's docstring says the equation or method 
 * time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``
   (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations:
   ``lyapunov_exponents``, ``LyapunovSpectrum`` (``lyapunov``);
+* parameter sweeps in this process, on a forked pool or on a Dask cluster, resumable: ``sweep``, ``Grid``,
+  ``PointStatus``, ``SweepResult`` (``sweep``);
 * errors: ``NumericsError`` and its subclasses (``errors``).
 """
 from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
@@ -37,14 +39,15 @@ from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, 
 from .settings import ContinuationSettings, Predictor
 from .shooting import PeriodicOrbit, Shooting
 from .simulation import Ramp, poincare_section, simulate, stepped_ramp
+from .sweep import Grid, PointStatus, SweepResult, sweep
 from .torus import TorusCurveProblem
 from .tracking import track
 
 __all__ = ["Branch", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
            "CurvePoint", "CurveScales", "CyclePoint", "Evaluation", "Event", "FlipCurveProblem", "Flow",
-           "FoldCurveProblem", "HopfPoint", "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError",
-           "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "Predictor", "ProgressBar",
+           "FoldCurveProblem", "Grid", "HopfPoint", "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError",
+           "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State",
-           "Status", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
+           "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
            "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
-           "poincare_section", "simulate", "stepped_ramp", "switch_at_flip", "switch_at_symmetry_breaking", "track"]
+           "poincare_section", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]
