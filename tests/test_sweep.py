@@ -7,10 +7,10 @@ import time
 import numpy as np
 import pytest
 
-from wheelset.numerics import sweep as sweeps
-from wheelset.numerics.sweep import Grid, PointStatus, sweep
+from wheelset.numerics import sweeps
+from wheelset.numerics.sweeps import Grid, PointStatus, sweep
 
-CODE = ("wheelset.numerics.sweep",)
+CODE = ("wheelset.numerics.sweeps",)
 
 
 def product(a, b):
@@ -55,14 +55,14 @@ def test_a_store_resumes_and_a_code_change_recomputes(tmp_path):
 
 INTERRUPTED = """
 import sys, time
-from wheelset.numerics.sweep import Grid, sweep
+from wheelset.numerics.sweeps import Grid, sweep
 
 def slow(a):
     time.sleep(0.05)
     return {"square": a * a}
 
 sweep(slow, Grid.of(a=range(60)), fields=("square",), workers=1, chunk=1, progress=False, store=sys.argv[1],
-      code=("wheelset.numerics.sweep",))
+      code=("wheelset.numerics.sweeps",))
 """
 
 
@@ -104,5 +104,5 @@ def test_bad_grids_are_named():
 
 
 def test_code_hash_reads_the_sources():
-    assert sweeps.code_hash("wheelset.numerics.sweep") == sweeps.code_hash(sweeps)
+    assert sweeps.code_hash("wheelset.numerics.sweeps") == sweeps.code_hash(sweeps)
     assert sweeps.code_hash("wheelset.numerics") != sweeps.code_hash(sweeps)

@@ -9,11 +9,11 @@ import cloudpickle
 import numpy as np
 import pytest
 
-from wheelset.numerics.sweep import Grid, sweep
+from wheelset.numerics.sweeps import Grid, sweep
 
 distributed = pytest.importorskip("distributed")
 
-CODE = ("wheelset.numerics.sweep",)
+CODE = ("wheelset.numerics.sweeps",)
 GRID = Grid.of(a=np.arange(8.0), b=[0.5, 1.5, 2.5])
 FIELDS = ("value",)
 LIMIT_S = 180

@@ -18,7 +18,7 @@ The public names, by layer (each module's docstring says the equation or method 
   (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations:
   ``lyapunov_exponents``, ``LyapunovSpectrum`` (``lyapunov``);
 * parameter sweeps in this process, on a forked pool or on a Dask cluster, resumable: ``sweep``, ``Grid``,
-  ``PointStatus``, ``SweepResult`` (``sweep``);
+  ``PointStatus``, ``SweepResult`` (``sweeps``);
 * errors: ``NumericsError`` and its subclasses (``errors``).
 """
 from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
@@ -39,7 +39,7 @@ from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, 
 from .settings import ContinuationSettings, Predictor
 from .shooting import PeriodicOrbit, Shooting
 from .simulation import Ramp, poincare_section, simulate, stepped_ramp
-from .sweep import Grid, PointStatus, SweepResult, sweep
+from .sweeps import Grid, PointStatus, SweepResult, sweep
 from .torus import TorusCurveProblem
 from .tracking import track
 
