@@ -2,6 +2,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from wheelset import conicity
+
 from wheelset.conicity import (TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, ExpressionConicity, GaussianSum, is_symmetric,
                                nominal_conicity, nonlinearity_parameter, type_a, type_b, type_b_extended)
 
@@ -66,3 +68,21 @@ def test_expression_conicity():
     lam = ExpressionConicity("0.2 + 30*y**2")
     assert lam(0.01) == pytest.approx(0.203)
     assert lam.derivative(0.0, 2) == pytest.approx(60.0)
+
+
+def test_symmetry_blend_joins_the_even_part_to_the_sum():
+    from wheelset import WheelsetModel
+    base = conicity.type_b_extended()
+    y = np.linspace(-0.008, 0.008, 33)
+    whole, even = conicity.SymmetryBlend(base), conicity.SymmetryBlend(base, epsilon=0.0)
+    for order in range(4):
+        assert np.allclose(whole.derivative(y, order), base.derivative(y, order), rtol=1e-13, atol=0)
+        assert np.allclose(even.derivative(-y, order), (-1) ** order * even.derivative(y, order), rtol=1e-13, atol=0)
+    # λ_{−ε}(y) = λ_ε(−y): the family is symmetric about ε = 0
+    assert np.allclose(conicity.SymmetryBlend(base, -0.4)(y), conicity.SymmetryBlend(base, 0.4)(-y), rtol=1e-13)
+    assert conicity.is_even(even) and not conicity.is_even(whole)
+    model = WheelsetModel(conicity=whole, lateral_force=True)
+    assert model.symmetry is None
+    assert model.symmetry_at(model.parameter_vector(speed_kmh=100.0, epsilon=0.0)) is not None
+    assert model.symmetry_at(model.parameter_vector(speed_kmh=100.0, epsilon=0.5)) is None
+    assert model.lambda0 == pytest.approx(base(0.0), rel=1e-15)

@@ -109,9 +109,11 @@ def nonlinearity_parameter(conicity) -> float:
 def is_even(conicity) -> bool:
     """True if λ(−y) = λ(y) for every y: then the wheelset's equations are odd, equivariant under x → −x.
 
-    A Gaussian sum is even when its terms pair off as (A, c, w) and (A, −c, w); a formula when
-    λ(y) − λ(−y) simplifies to 0.
+    A Gaussian sum is even when its terms pair off as (A, c, w) and (A, −c, w); a blend at ε = 0; a formula
+    when λ(y) − λ(−y) simplifies to 0.
     """
+    if isinstance(conicity, SymmetryBlend):
+        return conicity.even_at(conicity.epsilon)
     if isinstance(conicity, GaussianSum):
         terms = sorted(conicity.terms)
         mirrored = sorted((A, -c if c else 0.0, w) for A, c, w in conicity.terms)
@@ -151,6 +153,46 @@ def type_b_extended() -> GaussianSum:
         (0.107, 0.00253, 0.005892),
         (0.07366, -0.004705, 0.003604),
     ), "λ_B (eq.27)")
+
+
+@dataclass(frozen=True)
+class SymmetryBlend:
+    """λ_ε(y) = E(y) + ε·O(y) with E, O the even and odd parts of a Gaussian sum λ: E(y) = (λ(y) + λ(−y))/2,
+    O(y) = (λ(y) − λ(−y))/2.  ε = 0 is an even conicity (equations equivariant under x → −x), ε = 1 the sum
+    itself; ε is a run-time shape parameter (``epsilon=``), so one compiled model serves the whole family."""
+
+    base: GaussianSum
+    epsilon: float = 1.0
+    shape_names = ("epsilon",)
+
+    @property
+    def name(self) -> str:
+        return f"{self.base.name}, ε = {self.epsilon:g}"
+
+    def derivative(self, y, order: int = 0):
+        """The ``order``-th derivative at ``y`` (m) at this blend's ε, exact."""
+        y = np.asarray(y, dtype=float)
+        here, mirror = self.base.derivative(y, order), (-1) ** order * self.base.derivative(-y, order)
+        return (here + mirror) / 2 + self.epsilon * (here - mirror) / 2
+
+    def __call__(self, y):
+        return self.derivative(y, 0)
+
+    def expression(self, y: sp.Symbol) -> sp.Expr:
+        """λ_ε at this blend's ε, as a sympy expression."""
+        here, mirror = self.base.expression(y), self.base.expression(-y)
+        return (here + mirror) / 2 + sp.Float(self.epsilon) * (here - mirror) / 2
+
+    @staticmethod
+    def even_at(epsilon: float) -> bool:
+        """Whether λ_ε is even at this ε (at ε = 0 only)."""
+        return epsilon == 0
+
+    def parametrised(self, y: sp.Symbol):
+        """``(λ_ε(y), (ε,), (ε value,))``: the sum's numbers written in, ε a symbol."""
+        epsilon = sp.Symbol("epsilon", real=True)
+        here, mirror = self.base.expression(y), self.base.expression(-y)
+        return (here + mirror) / 2 + epsilon * (here - mirror) / 2, (epsilon,), (float(self.epsilon),)
 
 
 class ExpressionConicity:

@@ -157,8 +157,15 @@ class WheelsetModel:
         return -np.eye(4) if is_even(self.conicity) else None
 
     def symmetry_at(self, parameters) -> np.ndarray | None:
-        """``symmetry`` where the parameters keep it: a radius difference Δr₀ ≠ 0 breaks it."""
-        return None if parameters[RADIUS_DIFFERENCE] != 0 else self.symmetry
+        """S = −I where the parameters keep the equations odd, else None: a radius difference Δr₀ ≠ 0 breaks the
+        symmetry, and a conicity with a shape parameter says at which values it is even (``even_at``, e.g. the
+        ε = 0 of ``conicity.SymmetryBlend``)."""
+        if parameters[RADIUS_DIFFERENCE] != 0:
+            return None
+        even_at = getattr(self.conicity, "even_at", None)
+        if even_at is None:
+            return self.symmetry
+        return -np.eye(4) if even_at(**{n: parameters[i] for n, i in self.shape_parameters.items()}) else None
 
     @property
     def shape_parameters(self) -> dict[str, int]:

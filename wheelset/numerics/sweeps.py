@@ -16,8 +16,8 @@ Where it runs:
    function defined in a notebook is fine), reschedules the tasks of a worker that dies, and workers load the
    compiled code from the disk cache (``numerics.cache``) as any process does.
 
-Points go to the workers in chunks of ``chunk`` (default: about four chunks per worker), so that the
-scheduling costs little against the work.
+Points go to the workers in chunks of ``chunk`` points, so that scheduling costs little against the work
+(default: four chunks per worker, but at most ``MAX_CHUNK`` points, so that an interruption loses little).
 
 **Resuming.**  With ``store=`` a file path, every point is appended to that file (one JSON line, flushed and
 synced) as soon as its chunk returns, keyed by its parameters and by ``code_hash(code)``, a hash of the source
@@ -45,6 +45,8 @@ __all__ = ["Grid", "PointStatus", "SweepResult", "code_hash", "sweep"]
 
 MESSAGE_LENGTH = 200
 """Characters of an error message kept in the table."""
+MAX_CHUNK = 32
+"""The default chunk's largest size, in points."""
 
 
 class PointStatus(IntEnum):
@@ -210,7 +212,7 @@ def sweep(compute, grid: Grid, *, fields, code=(), store=None, client=None, work
     done = _load(path, code) if path is not None else {}
     todo = [p for p in points if _key(names, p) not in done]
     lanes = workers if client is None else max(1, len(client.scheduler_info()["workers"]))
-    size = int(chunk) if chunk else max(1, math.ceil(len(todo) / (4 * lanes)))
+    size = int(chunk) if chunk else max(1, min(MAX_CHUNK, math.ceil(len(todo) / (4 * lanes))))
     chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
 
     def job(part):

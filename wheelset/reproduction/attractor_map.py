@@ -1,0 +1,179 @@
+"""Maps of the attractor reached from a disturbance, over speed and rolling-radius difference (Beyond the paper).
+
+At each point (v, Δr₀) the wheelset of eq.(26) with eq.(27)'s conicity starts ``KICK`` = 1 mm beside its
+equilibrium and is simulated for ``settle`` seconds (ODEPACK's LSODA, independent of the shooting); the last
+``TAIL`` seconds decide what it has reached (``classify``):
+
+* ``Attractor.ESCAPE``: |y| reached 8 mm, the flange and the end of eq.(27)'s fit;
+* ``Attractor.EQUILIBRIUM``: the motion has died out (half peak-to-peak of y below 1 µm);
+* ``Attractor.CYCLE``: a periodic motion, with ``period`` the number of distinct maxima of y per repetition
+  (1, 2, …; maxima closer than 0.2 % of the amplitude are one).
+
+``drift`` (the change of the amplitude between the last two windows of ``TAIL`` seconds, relative) tells a
+settled point from a slow transient, near a bifurcation: ``settled(row)`` is False where it exceeds
+``DRIFT_LIMIT``, and a comparison of two maps skips such points (``disagreements``, which also tells a
+difference inside a region from one at its boundary).
+
+``attractor_at(speed_kmh, radius_difference_mm, settle)`` is the sweep's computation (``numerics.sweeps``);
+``STORED`` is the fine map kept in the repository with the command, code hash and grid that made it.
+"""
+from __future__ import annotations
+
+import json
+from enum import IntEnum
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+
+from .. import conicity
+from ..model import WheelsetModel
+from ..numerics.sweeps import Grid, sweep
+
+KICK = 1e-3
+"""The initial lateral displacement from the equilibrium, m."""
+TAIL = 4.0
+"""Seconds at the end of a run that decide the attractor (two such windows measure the drift)."""
+SAMPLES_PER_SECOND = 400
+DRIFT_LIMIT = 1e-3
+"""Relative change of the amplitude between the last two windows above which a point has not settled."""
+BOUND = 0.008
+"""|y| (m) at which a run ends as an escape."""
+FIELDS = ("attractor", "period", "amplitude", "drift")
+STORED = "attractor_map_fine.json"
+"""The fine map, in ``wheelset/data``."""
+
+
+class Attractor(IntEnum):
+    """What a run from the disturbance reaches."""
+
+    EQUILIBRIUM = 0
+    CYCLE = 1
+    ESCAPE = 2
+
+
+@lru_cache(maxsize=1)
+def model() -> WheelsetModel:
+    """Eq.(26) with eq.(27)'s conicity, built once per process (a worker's first point loads it from the cache)."""
+    return WheelsetModel(conicity=conicity.type_b_extended(), lateral_force=True)
+
+
+def classify(y: np.ndarray, window: int) -> dict:
+    """The attractor of a sampled lateral displacement ``y`` (m) from its last two windows of ``window`` samples."""
+    last, previous = y[-window:], y[-2 * window:-window]
+    amplitude, before = np.ptp(last) / 2, np.ptp(previous) / 2
+    if amplitude < 1e-6:
+        return {"attractor": Attractor.EQUILIBRIUM, "period": 0, "amplitude": amplitude, "drift": 0.0}
+    peaks = last[1:-1][(last[1:-1] > last[:-2]) & (last[1:-1] >= last[2:])]
+    distinct: list[float] = []
+    for peak in peaks:
+        if all(abs(peak - other) > 2e-3 * amplitude for other in distinct):
+            distinct.append(peak)
+    return {"attractor": Attractor.CYCLE, "period": len(distinct), "amplitude": amplitude,
+            "drift": abs(amplitude - before) / amplitude}
+
+
+def attractor_at(speed_kmh: float, radius_difference_mm: float, settle: float = 40.0) -> dict:
+    """The attractor reached from ``KICK`` beside the equilibrium at this speed (km/h) and Δr₀ (mm)."""
+    wheelset = model()
+    start = wheelset.equilibrium(speed_kmh=speed_kmh, radius_difference_mm=radius_difference_mm)
+    start = start + np.array([KICK, 0.0, 0.0, 0.0])
+    run = wheelset.simulate(start, speed_kmh=speed_kmh, radius_difference_mm=radius_difference_mm, t_end=settle,
+                            samples=int(settle * SAMPLES_PER_SECOND) + 1, max_displacement=BOUND)
+    if run.status == 1:
+        return {"attractor": Attractor.ESCAPE, "period": 0, "amplitude": BOUND, "drift": 0.0}
+    return classify(run.y[0], int(TAIL * SAMPLES_PER_SECOND))
+
+
+def grid(speed_step_kmh: float, offset_step_mm: float) -> Grid:
+    """The map's grid over 100–160 km/h and −1…1 mm; the steps must divide the ranges, so that a coarse grid's
+    points are exactly points of a fine one (values rounded to 1e-9)."""
+    speeds = np.round(100.0 + speed_step_kmh * np.arange(round(60.0 / speed_step_kmh) + 1), 9)
+    offsets = np.round(-1.0 + offset_step_mm * np.arange(round(2.0 / offset_step_mm) + 1), 9)
+    return Grid.of(speed_kmh=speeds, radius_difference_mm=offsets)
+
+
+def compute(speed_step_kmh: float, offset_step_mm: float, **options):
+    """The map on ``grid(speed_step_kmh, offset_step_mm)`` (``options`` go to ``numerics.sweeps.sweep``)."""
+    return sweep(attractor_at, grid(speed_step_kmh, offset_step_mm), fields=FIELDS, code=CODE, **options)
+
+
+CODE = ("wheelset.reproduction.attractor_map", "wheelset.model", "wheelset.conicity", "wheelset.numerics.simulation",
+        "wheelset.numerics.codegen", "wheelset.numerics.field")
+"""The modules a point's result depends on (their source is hashed into the stored map's key)."""
+
+
+def settled(row) -> bool:
+    """A point that has settled (not a slow transient)."""
+    return row["attractor"] != Attractor.CYCLE or row["drift"] <= DRIFT_LIMIT
+
+
+def label(row) -> tuple[int, int]:
+    """What a comparison of two maps compares at a point: the attractor and its period."""
+    return int(row["attractor"]), int(row["period"])
+
+
+def disagreements(table: np.ndarray, fine: np.ndarray, shape: tuple[int, int]) -> tuple[list, list, int]:
+    """Compare a map with a fine one (``fine`` in grid order, of grid ``shape``) at their common points, both
+    settled: ``(inside, at_boundary, compared)``, the points (speed, Δr₀) whose attractor or period differ where
+    all the fine map's neighbours share its label, and where they do not (a point beside a bifurcation, where
+    the last digits of another machine may tip the classification), and the number compared."""
+    labels = np.array([label(row) for row in fine], dtype=int).reshape(*shape, 2)
+    position = {(row["speed_kmh"], row["radius_difference_mm"]): divmod(k, shape[1]) for k, row in enumerate(fine)}
+    inside, boundary, compared = [], [], 0
+    for row in table:
+        where = (row["speed_kmh"], row["radius_difference_mm"])
+        if where not in position:
+            continue
+        i, j = position[where]
+        other = fine[i * shape[1] + j]
+        if not (settled(row) and settled(other)):
+            continue
+        compared += 1
+        if label(row) != label(other):
+            block = labels[max(i - 1, 0):i + 2, max(j - 1, 0):j + 2].reshape(-1, 2)
+            interior = np.all(block == labels[i, j])
+            (inside if interior else boundary).append(tuple(float(x) for x in where))
+    if compared == 0:
+        raise ValueError("the two maps have no settled point in common")
+    return inside, boundary, compared
+
+
+def save(result, path, command: str) -> None:
+    """A map as JSON with the command, the code hash and the grid that made it."""
+    payload = {"command": command, "code": result.code, "grid": {n: list(v) for n, v in result.grid.axes},
+               "fields": list(result.fields), "rows": [list(map(_plain, row)) for row in result.table.tolist()]}
+    with open(path, "w") as handle:
+        json.dump(payload, handle)
+
+
+def _plain(value):
+    return value if isinstance(value, str) else float(value)
+
+
+def load_stored() -> tuple[dict, np.ndarray]:
+    """The stored fine map: (its command, code hash and grid; its table)."""
+    payload = json.loads(resources.files("wheelset.data").joinpath(STORED).read_text())
+    names = list(payload["grid"]) + payload["fields"]
+    dtype = [(n, float) for n in names] + [("status", np.int8), ("message", "U200")]
+    table = np.array([tuple(row) for row in payload["rows"]], dtype=dtype)
+    return {k: payload[k] for k in ("command", "code", "grid")}, table
+
+
+def main(argv=None) -> None:
+    """``python -m wheelset.reproduction.attractor_map SPEED_STEP_KMH OFFSET_STEP_MM OUT.json [STORE.jsonl]``: a map,
+    resumable through the store, saved with the command that made it."""
+    import sys
+
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) not in (3, 4):
+        raise SystemExit(main.__doc__)
+    speed_step, offset_step = float(args[0]), float(args[1])
+    result = compute(speed_step, offset_step, store=args[3] if len(args) == 4 else None)
+    command = f"python -m wheelset.reproduction.attractor_map {args[0]} {args[1]} {STORED}"
+    save(result, args[2], command)
+    print(result)
+
+
+if __name__ == "__main__":
+    main()
