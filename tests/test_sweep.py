@@ -106,3 +106,11 @@ def test_bad_grids_are_named():
 def test_code_hash_reads_the_sources():
     assert sweeps.code_hash("wheelset.numerics.sweeps") == sweeps.code_hash(sweeps)
     assert sweeps.code_hash("wheelset.numerics") != sweeps.code_hash(sweeps)
+
+
+def test_a_function_without_a_module_file_is_hashed_by_its_source():
+    """A notebook's function lives in a module with no file: the default hash falls back to the function."""
+    namespace = {"__name__": "not_a_module_on_disk"}
+    exec("def square(a):\n    return {'square': a * a}\n", namespace)
+    result = sweep(namespace["square"], Grid.of(a=[1.0, 2.0]), fields=("square",), workers=1, progress=False)
+    assert result.table["square"].tolist() == [1.0, 4.0] and len(result.code) == 16

@@ -21,8 +21,8 @@ Points go to the workers in chunks of ``chunk`` points, so that scheduling costs
 
 **Resuming.**  With ``store=`` a file path, every point is appended to that file (one JSON line, flushed and
 synced) as soon as its chunk returns, keyed by its parameters and by ``code_hash(code)``, a hash of the source
-of the modules the computation uses (``code``; by default the module that defines ``compute``), not of the
-commit: an unrelated change does not invalidate a long map, a change to the computation recomputes it.  A
+of the modules the computation uses (``code``; by default the module that defines ``compute``, or the
+function's own source if it has no module file, as in a notebook), not of the commit: an unrelated change does not invalidate a long map, a change to the computation recomputes it.  A
 sweep started again with the same store computes only the points it does not find there, so an interrupted
 sweep loses at most the chunks that were running.
 """
@@ -102,6 +102,22 @@ def code_hash(*modules) -> str:
             digest.update(f"{module.__name__}:{file.relative_to(path.parent)}\n".encode())
             digest.update(file.read_bytes())
     return digest.hexdigest()[:16]
+
+
+def _hash_of(compute) -> str:
+    """The default code hash: of the module that defines ``compute``, or, for a function with no module file (a
+    notebook's or an interactive session's), of the function's own source (or its bytecode)."""
+    module = inspect.getmodule(compute)
+    if module is not None:
+        try:
+            return code_hash(module)
+        except (TypeError, OSError):
+            pass
+    try:
+        text = inspect.getsource(compute).encode()
+    except (TypeError, OSError):
+        text = getattr(getattr(compute, "__code__", None), "co_code", repr(compute).encode())
+    return hashlib.sha256(text).hexdigest()[:16]
 
 
 def _key(names, values) -> str:
@@ -206,7 +222,7 @@ def sweep(compute, grid: Grid, *, fields, code=(), store=None, client=None, work
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
-    code = code_hash(*(code or (inspect.getmodule(compute),)))
+    code = code_hash(*code) if code else _hash_of(compute)
     names, points = grid.names, grid.points()
     path = None if store is None else Path(store)
     done = _load(path, code) if path is not None else {}
