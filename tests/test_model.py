@@ -231,6 +231,7 @@ def test_continuation_settings_reject_bad_values(settings, message):
     (lambda m: m.parameter_vector(30.0, 1.5e6), "speed_kmh=, speed=, f11_mn=, f11="),
     (lambda m: m.simulate([1e-3, 0, 0, 0], 30.0, 4.0), "speed_kmh=, speed=, t_end="),
     (lambda m: m.ramp([100.0, 120.0], [1e-3, 0, 0, 0]), "speed_kmh="),
+    (lambda m: m.orbit_diagram([100.0, 120.0], [1e-3, 0, 0, 0]), "speed_kmh="),
     (lambda m: m.hopf((50.0, 200.0)), "speed_kmh="),
 ])
 def test_old_positional_calls_name_the_keyword(model_b, call, keyword):

@@ -280,18 +280,30 @@ class WheelsetModel:
         is stepped (``numerics.simulation.stepped_ramp``); the amplitude is taken over the last ``tail``
         seconds.  Stepping up and then down exposes hysteresis where two stable cycles coexist.
         """
+        p, index, values = self._ramped(speed_kmh, f11_mn)
+        return simulation.stepped_ramp(self.field, check_state(x0), p, index, values, settle=settle,
+                                       tail=tail).amplitudes
+
+    @keywords_only("speed_kmh", "f11_mn", "x0", "settle", "crossings")
+    def orbit_diagram(self, *, speed_kmh, x0, f11_mn=None, settle: float = 30.0, crossings: int = 8):
+        """An orbit diagram swept as ``ramp`` steps (the same keywords): at each value, after ``settle`` seconds
+        from where the previous value ended, the lateral displacement y (m) at the next ``crossings`` maxima of y
+        (the Poincaré section ẏ = 0, going down).  Returns an array with one row per value (NaN where the motion
+        has died out and fewer maxima happen within another ``settle`` seconds); ``x0`` owes nothing to a
+        continuation, so the diagram is an independent check of one."""
+        p, index, values = self._ramped(speed_kmh, f11_mn)
+        return simulation.stepped_ramp(self.field, check_state(x0), p, index, values, settle=settle, tail=settle,
+                                       crossings=crossings, section_component=1, upward=False).sections
+
+    def _ramped(self, speed_kmh, f11_mn):
+        """(parameters at the first value, the index of the stepped one, the values in SI) of a ramp."""
         if np.ndim(f11_mn) == 1:
             if np.ndim(speed_kmh) != 0:
                 raise TypeError("ramp one quantity: speed_kmh a sequence, or f11_mn a sequence at one speed_kmh")
-            values = [f11_from(f) for f in f11_mn]
-            p = self.parameter_vector(speed_kmh=speed_kmh, f11_mn=f11_mn[0])
-            index = F11
-        else:
-            values = [kmh_to_ms(v) for v in speed_kmh]
-            p = self.parameter_vector(speed=values[0], f11_mn=f11_mn)
-            index = SPEED
-        return simulation.stepped_ramp(self.field, check_state(x0), p, index, values, settle=settle,
-                                       tail=tail).amplitudes
+            return (self.parameter_vector(speed_kmh=speed_kmh, f11_mn=f11_mn[0]), F11,
+                    [f11_from(f) for f in f11_mn])
+        values = [kmh_to_ms(v) for v in speed_kmh]
+        return self.parameter_vector(speed=values[0], f11_mn=f11_mn), SPEED, values
 
     @keywords_only("speed_kmh", "speed", "t_end", keep=1)
     def simulate(self, x0, *, t_end: float, samples: int = 2000, rtol: float = 1e-9, atol: float = 1e-12,

@@ -14,7 +14,7 @@ The public names, by layer (each module's docstring says the equation or method 
   ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``);
 * equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
   (``normal_form``, ``periodic_normal_form``);
-* time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``
+* time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``, ``period_on_section``
   (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations:
   ``lyapunov_exponents``, ``LyapunovSpectrum`` (``lyapunov``);
 * parameter sweeps in this process, on a forked pool or on a Dask cluster, resumable: ``sweep``, ``Grid``,
@@ -38,7 +38,7 @@ from .progress import ProgressBar
 from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, SpecialCycle, Status
 from .settings import ContinuationSettings, Predictor
 from .shooting import PeriodicOrbit, Shooting
-from .simulation import Ramp, poincare_section, simulate, stepped_ramp
+from .simulation import Ramp, period_on_section, poincare_section, simulate, stepped_ramp
 from .sweeps import Grid, PointStatus, SweepResult, sweep
 from .torus import TorusCurveProblem
 from .tracking import track
@@ -50,4 +50,4 @@ __all__ = ["Branch", "ContinuationProblem", "ContinuationSettings", "Convergence
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State",
            "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
            "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
-           "poincare_section", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]
+           "period_on_section", "poincare_section", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]

@@ -7,7 +7,9 @@ diagram.  ``stepped_ramp`` does what a test rig does whose speed is stepped:
 it holds each value of one parameter for a settling time, starting where the last run ended, and reports
 the amplitude reached over the last ``tail`` of each; stepped up and then down it exposes hysteresis where
 two attractors coexist.  (A continuous ramp would delay each jump, by the slow passage through the
-bifurcation; stepping and settling measures the attractor at each value.)
+bifurcation; stepping and settling measures the attractor at each value.)  Given ``crossings``, it also
+records the section values after each settling time: an orbit diagram swept up or down, from a start that owes
+nothing to a continuation.  ``period_on_section`` reads a period off such values: the number of distinct ones.
 """
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ from scipy.optimize import OptimizeResult
 from .checks import index, positive, vector, whole
 from .errors import IntegrationError
 
-__all__ = ["Ramp", "poincare_section", "simulate", "stepped_ramp"]
+__all__ = ["Ramp", "period_on_section", "poincare_section", "simulate", "stepped_ramp"]
 
 
 MAX_STEPS_BETWEEN_SAMPLES = 10_000_000
@@ -104,35 +106,67 @@ def _reaching(field, bound):
 
 
 class Ramp:
-    """The outcome of a stepped ramp: the amplitude reached at each value, and the state it ended in."""
+    """The outcome of a stepped ramp: the amplitude reached at each value, the state it ended in and, where the
+    ramp recorded a section, the section values (``sections``: one row per value, NaN where fewer crossings
+    happened, as at an equilibrium)."""
 
-    def __init__(self, values, amplitudes, final_states):
+    def __init__(self, values, amplitudes, final_states, sections=None):
         self.values = np.asarray(values, dtype=float)
         self.amplitudes = np.asarray(amplitudes, dtype=float)
         """max ``|x_component|`` over the last ``tail`` seconds at each value."""
         self.final_states = np.asarray(final_states, dtype=float)
+        self.sections = None if sections is None else np.asarray(sections, dtype=float)
+        """``x_component`` where the trajectory crossed the section, after the settling time, at each value."""
 
     def __repr__(self) -> str:
         return f"Ramp({len(self.values)} values from {self.values[0]:.6g} to {self.values[-1]:.6g})"
 
 
 def stepped_ramp(field, x0, parameters, parameter_index: int, values, *, settle: float, tail: float,
-                 component: int = 0, samples_per_second: float = 200.0) -> Ramp:
-    """Hold the parameter at each of ``values`` in turn for ``settle`` seconds, starting where the last run ended."""
+                 component: int = 0, samples_per_second: float = 200.0, crossings: int = 0,
+                 section_component: int | None = None, upward: bool = True) -> Ramp:
+    """Hold the parameter at each of ``values`` in turn for ``settle`` seconds, starting where the last run ended.
+
+    With ``crossings`` > 0, each run goes on until the trajectory has crossed ``x_section_component = 0``
+    (upward, or downward) that many times, or for another ``settle`` seconds, and ``Ramp.sections`` records
+    ``x_component`` at those crossings; the next value starts from the last state reached."""
     settle, tail = positive(settle, "settle", "seconds"), positive(tail, "tail", "seconds")
     if tail > settle:
         raise ValueError(f"tail ({tail:g} s) must not be longer than settle ({settle:g} s)")
     parameter_index = index(parameter_index, len(parameters), "parameter_index")
+    component = index(component, field.dim, "component")
+    crossings = whole(crossings, "crossings", minimum=0)
+    if crossings and section_component is None:
+        raise ValueError("crossings > 0 needs section_component, the component whose zero is the section")
+    if crossings:
+        section_component = index(section_component, field.dim, "section_component")
     x = vector(x0, field.dim, "x0")
-    amplitudes, finals = [], []
+    amplitudes, finals, sections = [], [], []
     p = np.array(parameters, dtype=float)
     for value in values:
         p[parameter_index] = value
         run = simulate(field, x, p, settle, samples=int(samples_per_second * settle) + 1)
         amplitudes.append(float(np.abs(run.y[component, run.t >= settle - tail]).max()))
         x = run.y[:, -1]
+        if crossings:
+            found, x = _crossings(field, x, p, section_component, 0.0, crossings, upward, settle, 1e-10, 1e-12)
+            row = np.full(crossings, np.nan)
+            row[:len(found)] = [state[component] for state in found]
+            sections.append(row)
         finals.append(x)
-    return Ramp(values, amplitudes, finals)
+    return Ramp(values, amplitudes, finals, sections if crossings else None)
+
+
+def period_on_section(values, tolerance: float) -> int:
+    """The number of distinct values among successive section values of a settled orbit, values closer than
+    ``tolerance`` counted as one: its period in returns to the section (1 for a cycle that crosses once, 2 after
+    a flip, …; as many as the values for chaos or a slow transient).  NaN values are not counted."""
+    tolerance = positive(tolerance, "tolerance", "the values' unit")
+    distinct: list[float] = []
+    for value in np.asarray(values, dtype=float).ravel():
+        if np.isfinite(value) and all(abs(value - other) > tolerance for other in distinct):
+            distinct.append(value)
+    return len(distinct)
 
 
 def poincare_section(field, x0, parameters, *, component: int, level: float = 0.0, crossings: int,
@@ -151,17 +185,23 @@ def poincare_section(field, x0, parameters, *, component: int, level: float = 0.
     if transient > 0:
         x = simulate(field, x, p, positive(transient, "transient", "seconds"), samples=2, rtol=rtol,
                      atol=atol).y[:, -1]
+    limit = np.inf if max_time is None else positive(max_time, "max_time", "seconds")
+    found, _ = _crossings(field, x, p, component, level, crossings, upward, limit, rtol, atol)
+    if len(found) < crossings:
+        raise IntegrationError(f"only {len(found)} of {crossings} crossings of x[{component}] = {level:g} "
+                               f"in {limit:g} s at parameters {p}")
+    return np.array(found)
 
+
+def _crossings(field, x, p, component, level, crossings, upward, limit, rtol, atol):
+    """Up to ``crossings`` states where the trajectory from ``x`` crosses the section within ``limit`` seconds,
+    and the state where it stopped."""
     def section(t, state):
         return state[component] - level
     section.direction = 1.0 if upward else -1.0
     # The spans grow from a short one, so that a few crossings cost a few periods, not a long fixed span.
     found, clock, chunk = [], 0.0, 1.0
-    limit = np.inf if max_time is None else positive(max_time, "max_time", "seconds")
-    while len(found) < crossings:
-        if clock >= limit:
-            raise IntegrationError(f"only {len(found)} of {crossings} crossings of x[{component}] = {level:g} "
-                                   f"in {limit:g} s at parameters {p}")
+    while len(found) < crossings and clock < limit:
         span = min(chunk, limit - clock)
         result = solve_ivp(lambda t, s: field.rhs(s, p), (0.0, span), x, method="LSODA",
                            jac=lambda t, s: field.jacobian(s, p), events=section, rtol=rtol, atol=atol)
@@ -170,4 +210,4 @@ def poincare_section(field, x0, parameters, *, component: int, level: float = 0.
         # A start on the section is not a crossing.
         found.extend(y for t, y in zip(result.t_events[0], result.y_events[0]) if clock > 0 or t > 0)
         x, clock, chunk = result.y[:, -1], clock + span, 2 * chunk
-    return np.array(found[:crossings])
+    return found[:crossings], (found[crossings - 1] if len(found) >= crossings else x)
