@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, Scales, Shooting, continuation,
-                               cycles, examples, from_orbits)
+from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, Scales, Shooting, StartError,
+                               continuation, cycles, examples, from_orbits)
 
 SCALES = Scales(1.0, 2 * np.pi, 0.3)
 
@@ -64,6 +64,20 @@ def test_the_switch_lands_on_the_asymmetric_pair_mapped_by_s(pitchfork):
     image = flow.run(mirrored, lag, lower.parameters).x
     assert np.abs(image - upper.state).max() < 1e-8
     assert upper.period == pytest.approx(z2.period(mu), rel=1e-10)
+
+
+def test_a_switch_that_comes_back_to_the_symmetric_branch_is_refused(pitchfork, monkeypatch):
+    """The check that the switch left the symmetric cycles: the landed cycle's |S x(T/2) − x(0)| grows like
+    the step on the asymmetric branch; raise the floor above that and every step is refused, with the reason."""
+    _, flow, _, sbp = pitchfork
+    problem, first, second = cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
+    landed = problem.orbit(second)
+    half = flow.run(landed.state, landed.period / 2, landed.parameters).x
+    gap = np.abs(sbp.orbit.symmetry @ half - landed.state).max()
+    assert gap > 10 * cycles.ASYMMETRY_FLOOR * 0.05, "the accepted cycle is clearly asymmetric"
+    monkeypatch.setattr(cycles, "ASYMMETRY_FLOOR", 1e6)
+    with pytest.raises(StartError, match="came back to the symmetric branch"):
+        cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
 
 
 def test_the_asymmetric_cycles_follow_the_quadrature_along_the_branch(pitchfork):

@@ -256,11 +256,12 @@ class PeriodicOrbitProblem(ContinuationProblem):
             raise StartError(f"could not start from the Hopf point at parameter {hopf.parameter:.8g} with "
                              f"amplitude {size:g}: {err}") from err
 
-    def start_along(self, base: PeriodicOrbit, direction: np.ndarray, amplitude: float, where: str):
+    def start_along(self, base: PeriodicOrbit, direction: np.ndarray, amplitude: float, where: str, reject=None):
         """A branch through ``base`` along ``direction`` (unknowns' space): ``base``'s evaluation and a corrected
         point at ``amplitude`` along it (in the state's units, as measured by its most heavily weighted
         component), retried shorter: how far Newton reaches the new branch depends on where on the cycle the
-        section lies."""
+        section lies.  ``reject(orbit, size)``, if given, returns why a corrected orbit is not on the new branch
+        (then the next size is tried), or None."""
         n = self.shooting.dim
         u0 = self.evaluation_of(base).u
         direction = direction / np.sqrt(direction @ (self.weights * direction))
@@ -269,14 +270,16 @@ class PeriodicOrbitProblem(ContinuationProblem):
             h = size * np.sqrt(self.weights[:n].max())
             try:
                 u, evaluation, _ = correct(self, u0 + h * direction, direction, 1e-9, 20)
-                break
             except RECOVERABLE as err:
                 tried.append(f"{size:.3g}: {err}")
-        else:
-            raise StartError(f"could not step onto the new branch at {where}; first steps tried "
-                             f"(amplitude: outcome): {'; '.join(tried)}")
-        second = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
-        return self.start_at_orbits(base, second)
+                continue
+            second = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
+            reason = None if reject is None else reject(second, size)
+            if reason is None:
+                return self.start_at_orbits(base, second)
+            tried.append(f"{size:.3g}: {reason}")
+        raise StartError(f"could not step onto the new branch at {where}; first steps tried "
+                         f"(amplitude: outcome): {'; '.join(tried)}")
 
 
 def from_orbits(problem: PeriodicOrbitProblem, first: PeriodicOrbit, second: PeriodicOrbit, settings=None,
@@ -321,6 +324,11 @@ def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index: int, scales: S
     return (problem, *problem.start_along(doubled, direction, amplitude, f"the flip at parameter {pd.parameter:.8g}"))
 
 
+ASYMMETRY_FLOOR = 1e-2
+"""A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| exceeds this fraction of its
+step (on the asymmetric branch it grows like the step; on the symmetric one it is the corrector's error)."""
+
+
 def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: int, scales: Scales,
                                 amplitude: float, segments: int = 1, **options):
     """The asymmetric branch born at the pitchfork ``sbp`` of symmetric cycles: ``(problem, first, second)``.
@@ -341,7 +349,18 @@ def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: 
                                                                                       scales.parameter), **options)
     direction = np.concatenate([images.ravel(), [0.0, 0.0]])
     where = f"the pitchfork at parameter {sbp.parameter:.8g}"
-    return (problem, *problem.start_along(whole, direction, amplitude, where))
+    S = orbit.symmetry
+
+    def symmetric(candidate: PeriodicOrbit, size: float):
+        # Newton may come back to the symmetric branch (the step's hyperplane cuts it too, as near a fold):
+        # the cycle it reached is then its own mirror image half a period on, x(T/2) = S x(0).
+        half = flow.run(candidate.state, candidate.period / 2, candidate.parameters).x
+        gap = np.abs(S @ half - candidate.state).max()
+        if gap < ASYMMETRY_FLOOR * size:
+            return (f"came back to the symmetric branch (|S x(T/2) − x(0)| = {gap:.1e}, below "
+                    f"{ASYMMETRY_FLOOR:g} × the step)")
+        return None
+    return (problem, *problem.start_along(whole, direction, amplitude, where, reject=symmetric))
 
 
 def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: int, segments: int | None = None,

@@ -139,11 +139,27 @@ def _evaluate_chunk(compute, names, fields, chunk) -> list:
 
 
 _POOL_JOB = None
-"""The forked pool's job (set before the fork, so that ``compute`` need not be picklable)."""
+"""The forked pool's job (set before the fork, so that it need not be picklable)."""
 
 
-def _pool_chunk(chunk):
-    return _POOL_JOB(chunk)
+def _pool_job(task):
+    return _POOL_JOB(task)
+
+
+def forked_map(job, tasks, workers: int, *, ordered: bool = True):
+    """``job`` over ``tasks`` in ``workers`` forked processes, each inheriting what this one has computed (so
+    ``job`` may be a closure, which does not pickle); in this process when ``workers`` ≤ 1.  An iterator of the
+    results, in the order of ``tasks`` or, with ``ordered=False``, as they complete; exhaust it (the pool
+    closes at its end)."""
+    if workers <= 1:
+        yield from map(job, tasks)
+        return
+    import multiprocessing
+
+    global _POOL_JOB
+    _POOL_JOB = job
+    with multiprocessing.get_context("fork").Pool(workers) as pool:
+        yield from (pool.imap if ordered else pool.imap_unordered)(_pool_job, tasks)
 
 
 def _run_chunks(job, chunks, workers: int, client):
@@ -154,15 +170,8 @@ def _run_chunks(job, chunks, workers: int, client):
         futures = client.map(job, chunks, pure=False)
         for future in as_completed(futures):
             yield future.result()
-    elif workers <= 1:
-        yield from map(job, chunks)
     else:
-        import multiprocessing
-
-        global _POOL_JOB
-        _POOL_JOB = job
-        with multiprocessing.get_context("fork").Pool(workers) as pool:
-            yield from pool.imap_unordered(_pool_chunk, chunks)
+        yield from forked_map(job, chunks, workers, ordered=False)
 
 
 @dataclass
@@ -262,10 +271,14 @@ def sweep(compute, grid: Grid, *, fields, code=(), store=None, client=None, work
     return SweepResult(table, grid, fields, code, len(todo), len(points) - len(todo), backend)
 
 
+def table_dtype(names, fields) -> np.dtype:
+    """The dtype of a sweep's table: the grid's ``names`` and the ``fields`` as floats, then status and message."""
+    return np.dtype([(n, float) for n in names] + [(f, float) for f in fields]
+                    + [("status", np.int8), ("message", f"U{MESSAGE_LENGTH}")])
+
+
 def _table(grid: Grid, fields, points, records) -> np.ndarray:
-    dtype = ([(n, float) for n in grid.names] + [(f, float) for f in fields]
-             + [("status", np.int8), ("message", f"U{MESSAGE_LENGTH}")])
-    table = np.zeros(len(points), dtype=dtype)
+    table = np.zeros(len(points), dtype=table_dtype(grid.names, fields))
     for row, (values, record) in enumerate(zip(points, records)):
         table[row] = (*values, *record["values"], record["status"], record["message"])
     return table

@@ -28,7 +28,8 @@ import numpy as np
 
 from .. import conicity
 from ..model import WheelsetModel
-from ..numerics.sweeps import Grid, sweep
+from ..numerics.simulation import period_on_section
+from ..numerics.sweeps import Grid, sweep, table_dtype
 
 KICK = 1e-3
 """The initial lateral displacement from the equilibrium, m."""
@@ -65,11 +66,8 @@ def classify(y: np.ndarray, window: int) -> dict:
     if amplitude < 1e-6:
         return {"attractor": Attractor.EQUILIBRIUM, "period": 0, "amplitude": amplitude, "drift": 0.0}
     peaks = last[1:-1][(last[1:-1] > last[:-2]) & (last[1:-1] >= last[2:])]
-    distinct: list[float] = []
-    for peak in peaks:
-        if all(abs(peak - other) > 2e-3 * amplitude for other in distinct):
-            distinct.append(peak)
-    return {"attractor": Attractor.CYCLE, "period": len(distinct), "amplitude": amplitude,
+    period = period_on_section(peaks, 2e-3 * amplitude)
+    return {"attractor": Attractor.CYCLE, "period": period, "amplitude": amplitude,
             "drift": abs(amplitude - before) / amplitude}
 
 
@@ -154,9 +152,7 @@ def _plain(value):
 def load_stored() -> tuple[dict, np.ndarray]:
     """The stored fine map: (its command, code hash and grid; its table)."""
     payload = json.loads(resources.files("wheelset.data").joinpath(STORED).read_text())
-    names = list(payload["grid"]) + payload["fields"]
-    dtype = [(n, float) for n in names] + [("status", np.int8), ("message", "U200")]
-    table = np.array([tuple(row) for row in payload["rows"]], dtype=dtype)
+    table = np.array([tuple(row) for row in payload["rows"]], dtype=table_dtype(payload["grid"], payload["fields"]))
     return {k: payload[k] for k in ("command", "code", "grid")}, table
 
 
@@ -170,7 +166,7 @@ def main(argv=None) -> None:
         raise SystemExit(main.__doc__)
     speed_step, offset_step = float(args[0]), float(args[1])
     result = compute(speed_step, offset_step, store=args[3] if len(args) == 4 else None)
-    command = f"python -m wheelset.reproduction.attractor_map {args[0]} {args[1]} {STORED}"
+    command = " ".join(["python -m wheelset.reproduction.attractor_map", *args])
     save(result, args[2], command)
     print(result)
 

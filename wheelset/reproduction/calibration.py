@@ -37,6 +37,7 @@ from ..model import WheelsetModel
 from ..numerics.errors import ConvergenceError
 from ..numerics.kinds import Kind
 from ..numerics.settings import ContinuationSettings
+from ..numerics.sweeps import forked_map
 from ..parameters import Parameters
 from . import registry
 from .numbers import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH
@@ -217,31 +218,10 @@ def sensitivities(base: Parameters, ids, evaluate, workers: int = 1) -> list[Sen
                 out[i] = np.nan
         return out
 
-    results = _map(job, jobs, workers)
+    results = list(forked_map(job, jobs, workers))
     moved = {(i, task): result[i] for task, result in zip(jobs, results) for i in ids}
     return [Sensitivity(i, direction, values[i], (moved[i, (direction, 1.0)] - moved[i, (direction, -1.0)]) / (2 * PROBE))
             for direction in DIRECTIONS for i in ids]
-
-
-_JOB = None
-
-
-def _run_job(task):
-    # A forked worker finds the closure it runs here (closures do not pickle).
-    return _JOB(task)
-
-
-def _map(job, tasks, workers: int) -> list:
-    """``[job(t) for t in tasks]``, in ``workers`` forked processes when more than one (each inherits what this
-    one has computed)."""
-    if workers <= 1:
-        return [job(task) for task in tasks]
-    import multiprocessing
-
-    global _JOB
-    _JOB = job
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        return pool.map(_run_job, tasks)
 
 
 def spread(shifts) -> float:
@@ -259,5 +239,5 @@ def route_scan(base: Parameters, sizes=(-1.0, -0.5, 0.5, 1.0), workers: int = 1)
     """The route with each soft direction moved by each of ``sizes`` uncertainties: [(direction, size, route)],
     computed in ``workers`` processes as ``sensitivities`` is."""
     tasks = [(direction, size) for direction in DIRECTIONS for size in sizes]
-    routes = _map(lambda task: route(perturbed(base, *task)), tasks, workers)
+    routes = list(forked_map(lambda task: route(perturbed(base, *task)), tasks, workers))
     return [(direction, size, found) for (direction, size), found in zip(tasks, routes)]
