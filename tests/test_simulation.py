@@ -7,7 +7,8 @@ from wheelset.numerics.examples import ToyHunting
 
 TOY = ToyHunting(l2=3.0, omega=1.0, k=0.5)
 L1 = -2.6
-"""Folds of cycles at μ ≈ 0.503 and 0.697: two stable cycles coexist between them."""
+LOWER_FOLD, UPPER_FOLD = sorted(TOY.cycle_mu(rho, L1) for rho in TOY.fold_rhos(L1))
+"""The folds of cycles (μ ≈ 0.503 and 0.697): two stable cycles coexist between them."""
 
 
 def stable_radii(mu):
@@ -25,14 +26,16 @@ def test_stepped_orbit_diagram_follows_the_closed_form_up_and_down():
     ramp = stepped_ramp(field, [0.05, 0.0], [up[0], L1], 0, up + down, settle=150.0, tail=10.0, crossings=4,
                         section_component=1, upward=True)
     assert ramp.sections.shape == (len(up + down), 4)
+    assert up[-3] < UPPER_FOLD < up[-2] and down[-1] < LOWER_FOLD < down[-2], "each sweep crosses a fold"
     for k, (mu, values) in enumerate(zip(up + down, ramp.sections)):
         radii = stable_radii(mu)
-        expected = radii[0] if k < len(up) and mu < 0.697 or k >= len(up) and mu < 0.503 else radii[-1]
+        going_up = k < len(up)
+        expected = radii[0] if going_up and mu < UPPER_FOLD or not going_up and mu < LOWER_FOLD else radii[-1]
         assert period_on_section(values, 1e-8) == 1
         assert np.abs(values - expected).max() < 1e-8, (mu, values, radii)
-        assert ramp.amplitudes[k] == pytest.approx(expected, rel=1e-5)
-    both = [mu for mu in up + down if len(stable_radii(mu)) == 2]
-    assert both, "the ramp crosses the range of hysteresis"
+        # the amplitude is the largest of 200 samples a second: within 1e-4 of the radius
+        assert ramp.amplitudes[k] == pytest.approx(expected, rel=1e-4)
+    assert len(stable_radii(0.65)) == 2
     assert not np.allclose(ramp.sections[up.index(0.65)], ramp.sections[len(up) + down.index(0.65)], atol=0.1)
 
 
@@ -45,6 +48,8 @@ def test_stepped_ramp_without_a_section_records_none_and_names_a_missing_one():
     with pytest.raises(ValueError, match="crossings"):
         stepped_ramp(field, [0.05, 0.0], [0.3, L1], 0, [0.3], settle=5.0, tail=1.0, crossings=-1,
                      section_component=1)
+    with pytest.raises(ValueError, match="section_component = 1 records nothing"):
+        stepped_ramp(field, [0.05, 0.0], [0.3, L1], 0, [0.3], settle=5.0, tail=1.0, section_component=1)
 
 
 def test_period_on_section_counts_distinct_values():

@@ -274,7 +274,10 @@ class PeriodicOrbitProblem(ContinuationProblem):
                 tried.append(f"{size:.3g}: {err}")
                 continue
             second = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
-            reason = None if reject is None else reject(second, size)
+            try:
+                reason = None if reject is None else reject(second, size)
+            except RECOVERABLE as err:
+                reason = f"could not be checked: {err}"
             if reason is None:
                 return self.start_at_orbits(base, second)
             tried.append(f"{size:.3g}: {reason}")
@@ -325,8 +328,10 @@ def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index: int, scales: S
 
 
 ASYMMETRY_FLOOR = 1e-2
-"""A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| exceeds this fraction of its
-step (on the asymmetric branch it grows like the step; on the symmetric one it is the corrector's error)."""
+"""A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| (at the orbit's first point,
+its components weighted as the step weighs them) exceeds this fraction of its step: on the asymmetric branch it
+grows like the step (with m segments the first point carries about 1/√m of it), on the symmetric one it is the
+corrector's error."""
 
 
 def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: int, scales: Scales,
@@ -350,12 +355,14 @@ def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: 
     direction = np.concatenate([images.ravel(), [0.0, 0.0]])
     where = f"the pitchfork at parameter {sbp.parameter:.8g}"
     S = orbit.symmetry
+    # the gap in the units of the step's size: each component weighted as the step weighs it
+    units = np.sqrt(problem.weights[:flow.dim] / problem.weights[:flow.dim].max())
 
     def symmetric(candidate: PeriodicOrbit, size: float):
         # Newton may come back to the symmetric branch (the step's hyperplane cuts it too, as near a fold):
         # the cycle it reached is then its own mirror image half a period on, x(T/2) = S x(0).
         half = flow.run(candidate.state, candidate.period / 2, candidate.parameters).x
-        gap = np.abs(S @ half - candidate.state).max()
+        gap = np.abs(units * (S @ half - candidate.state)).max()
         if gap < ASYMMETRY_FLOOR * size:
             return (f"came back to the symmetric branch (|S x(T/2) − x(0)| = {gap:.1e}, below "
                     f"{ASYMMETRY_FLOOR:g} × the step)")

@@ -29,6 +29,9 @@ MAX_STEPS_BETWEEN_SAMPLES = 10_000_000
 CHUNK_SAMPLES = 256
 """With a bound, the run is integrated this many samples at a time, so that it can stop where the bound is met."""
 
+SECTION_RTOL, SECTION_ATOL = 1e-10, 1e-12
+"""LSODA's tolerances where a crossing of a section is located."""
+
 GUARD = 0.02
 """A chunk whose motion comes within this fraction of the bound (between samples, by cubic Hermite interpolation
 of the samples and their derivatives) is integrated again with the exact terminal event."""
@@ -138,6 +141,8 @@ def stepped_ramp(field, x0, parameters, parameter_index: int, values, *, settle:
     crossings = whole(crossings, "crossings", minimum=0)
     if crossings and section_component is None:
         raise ValueError("crossings > 0 needs section_component, the component whose zero is the section")
+    if not crossings and section_component is not None:
+        raise ValueError(f"section_component = {section_component!r} records nothing without crossings > 0")
     if crossings:
         section_component = index(section_component, field.dim, "section_component")
     x = vector(x0, field.dim, "x0")
@@ -149,7 +154,8 @@ def stepped_ramp(field, x0, parameters, parameter_index: int, values, *, settle:
         amplitudes.append(float(np.abs(run.y[component, run.t >= settle - tail]).max()))
         x = run.y[:, -1]
         if crossings:
-            found, x = _crossings(field, x, p, section_component, 0.0, crossings, upward, settle, 1e-10, 1e-12)
+            found, x = _crossings(field, x, p, section_component, 0.0, crossings, upward, settle, SECTION_RTOL,
+                                  SECTION_ATOL)
             row = np.full(crossings, np.nan)
             row[:len(found)] = [state[component] for state in found]
             sections.append(row)
@@ -171,7 +177,7 @@ def period_on_section(values, tolerance: float) -> int:
 
 def poincare_section(field, x0, parameters, *, component: int, level: float = 0.0, crossings: int,
                      transient: float = 0.0, upward: bool = True, max_time: float | None = None,
-                     rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
+                     rtol: float = SECTION_RTOL, atol: float = SECTION_ATOL) -> np.ndarray:
     """The states where the trajectory from ``x0`` crosses ``x_component = level`` (upward, or downward), after
     ``transient`` seconds: ``crossings`` rows, the iterates of the Poincaré map of that section.
 

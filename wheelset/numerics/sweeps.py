@@ -41,7 +41,9 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Grid", "PointStatus", "SweepResult", "code_hash", "sweep"]
+from .checks import whole
+
+__all__ = ["Grid", "PointStatus", "SweepResult", "code_hash", "forked_map", "sweep", "table_dtype"]
 
 MESSAGE_LENGTH = 200
 """Characters of an error message kept in the table."""
@@ -148,10 +150,12 @@ def _pool_job(task):
 
 def forked_map(job, tasks, workers: int, *, ordered: bool = True):
     """``job`` over ``tasks`` in ``workers`` forked processes, each inheriting what this one has computed (so
-    ``job`` may be a closure, which does not pickle); in this process when ``workers`` ≤ 1.  An iterator of the
+    ``job`` may be a closure, which does not pickle; the tasks and the results are pickled); in this process when
+    ``workers`` is 1.  An iterator of the
     results, in the order of ``tasks`` or, with ``ordered=False``, as they complete; exhaust it (the pool
     closes at its end)."""
-    if workers <= 1:
+    workers = whole(workers, "workers", minimum=1)
+    if workers == 1:
         yield from map(job, tasks)
         return
     import multiprocessing

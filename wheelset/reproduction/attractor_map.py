@@ -36,6 +36,8 @@ KICK = 1e-3
 TAIL = 4.0
 """Seconds at the end of a run that decide the attractor (two such windows measure the drift)."""
 SAMPLES_PER_SECOND = 400
+DISTINCT_FRACTION = 2e-3
+"""Maxima of y closer than this fraction of the amplitude are one (the period's count)."""
 DRIFT_LIMIT = 1e-3
 """Relative change of the amplitude between the last two windows above which a point has not settled."""
 BOUND = 0.008
@@ -66,7 +68,7 @@ def classify(y: np.ndarray, window: int) -> dict:
     if amplitude < 1e-6:
         return {"attractor": Attractor.EQUILIBRIUM, "period": 0, "amplitude": amplitude, "drift": 0.0}
     peaks = last[1:-1][(last[1:-1] > last[:-2]) & (last[1:-1] >= last[2:])]
-    period = period_on_section(peaks, 2e-3 * amplitude)
+    period = period_on_section(peaks, DISTINCT_FRACTION * amplitude)
     return {"attractor": Attractor.CYCLE, "period": period, "amplitude": amplitude,
             "drift": abs(amplitude - before) / amplitude}
 

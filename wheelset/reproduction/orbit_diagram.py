@@ -2,8 +2,8 @@
 
 A stepped orbit diagram (``WheelsetModel.orbit_diagram``) gives, at each speed, y at successive maxima, the
 Poincaré section ẏ = 0 going down.  A settled step is *explained* by a cycle of the continuation when it has the
-cycle's period (``numerics.period_on_section``, values within ``RELATIVE`` of the amplitude counted as one) and
-its section values agree with the cycle's to that tolerance.  The reference cycles are the branch's stable ones
+cycle's period (``numerics.period_on_section``, values within ``attractor_map.DISTINCT_FRACTION`` of the amplitude
+counted as one, the attractor map's rule) and its section values agree with the cycle's to that tolerance.  The reference cycles are the branch's stable ones
 at exactly that speed, corrected by shooting (``continuation.cycle_at``) and cut by the same section; for an
 equivariant model their mirror images Sx(t), whose maxima are minus the cycle's minima, are references too.
 
@@ -17,17 +17,23 @@ import numpy as np
 from ..continuation import cycle_at
 from ..numerics.simulation import period_on_section, poincare_section
 from ..units import MM_PER_M
+from .attractor_map import DISTINCT_FRACTION
 
-__all__ = ["RELATIVE", "asymmetry", "explained_by", "period", "section_values", "stable_cycles_at", "unexplained"]
+__all__ = ["asymmetry", "explained_by", "period", "section_values", "stable_cycles_at", "unexplained"]
 
-RELATIVE = 2e-3
-"""Section values closer than this fraction of the amplitude are one (the attractor map's rule)."""
+
+def _tolerance(values: np.ndarray) -> float | None:
+    """``DISTINCT_FRACTION`` of the step's amplitude; None where no value is finite or all are 0 (at rest)."""
+    finite = np.abs(values[np.isfinite(values)])
+    return DISTINCT_FRACTION * finite.max() if finite.size and finite.max() > 0 else None
 
 
 def period(values) -> int:
-    """The period of a step's section values (mm or m): the number of distinct ones, to ``RELATIVE``."""
+    """The period of a step's section values (mm or m): the number of distinct ones, those within
+    ``DISTINCT_FRACTION`` of the amplitude counted as one; 0 where the motion has died out (no finite value)."""
     values = np.asarray(values, dtype=float)
-    return period_on_section(values, RELATIVE * np.nanmax(np.abs(values)))
+    tolerance = _tolerance(values)
+    return 0 if tolerance is None else period_on_section(values, tolerance)
 
 
 def section_values(model, cycle, crossings: int, mirrored: bool = False) -> np.ndarray:
@@ -51,9 +57,12 @@ def stable_cycles_at(model, branch, speed_kmh: float, crossings: int, mirrored: 
 
 def explained_by(values, references) -> tuple[int | None, float | None]:
     """(index, largest difference) of the reference whose values a step's section ``values`` repeat: the same
-    period, and its last period of values within ``RELATIVE`` of the amplitude; (None, None) if none does."""
+    period, and its last period of values within ``DISTINCT_FRACTION`` of the amplitude; (None, None) if none
+    does (or the motion has died out)."""
     values = np.asarray(values, dtype=float)
-    k, tolerance = period(values), RELATIVE * np.nanmax(np.abs(values))
+    k, tolerance = period(values), _tolerance(values)
+    if tolerance is None:
+        return None, None
     for j, reference in enumerate(references):
         if len(reference) == k:
             difference = float(np.abs(np.sort(values[-k:]) - reference).max())
