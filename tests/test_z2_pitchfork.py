@@ -80,6 +80,15 @@ def test_a_switch_that_comes_back_to_the_symmetric_branch_is_refused(pitchfork, 
         cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
 
 
+def test_a_first_step_that_runs_off_to_another_branch_is_refused(pitchfork, monkeypatch):
+    """The corrected first step lies about one step length from the start on the new branch; a limit below that
+    refuses every step, saying so."""
+    _, flow, _, sbp = pitchfork
+    monkeypatch.setattr(cycles, "JUMP_LIMIT", 0.5)
+    with pytest.raises(StartError, match="steps away from the start"):
+        cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
+
+
 def test_the_asymmetric_cycles_follow_the_quadrature_along_the_branch(pitchfork):
     z2, flow, _, sbp = pitchfork
     branch = asymmetric_branch(flow, sbp, 1.0)

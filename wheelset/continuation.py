@@ -149,15 +149,18 @@ def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, *, speed_k
 @keywords_only("speed_kmh", keep=2)
 def switch_at_symmetry_breaking(model: WheelsetModel, sbp: SpecialCycle, *, speed_kmh, amplitude: float = 2e-4,
                                 settings=None, coefficients: bool = True, max_amplitude: float | None = None,
-                                progress: bool | None = None) -> Branch:
+                                progress: bool | None = None, segments: int = 1) -> Branch:
     """The branch of asymmetric cycles born at the pitchfork ``sbp`` of the symmetric ones, over ``speed_kmh``;
-    ``amplitude`` (m) is the size of the first step along the symmetry-breaking eigenfunction."""
+    ``amplitude`` (m) is the size of the first step along the symmetry-breaking eigenfunction; ``segments`` > 1
+    shoots over that many parts of a period (multiple shooting: shorter integrations, for strongly unstable
+    cycles)."""
     if sbp.kind is not Kind.SBP:
         raise ValueError(f"switching onto the asymmetric cycles needs an SBP point, got {sbp.kind}")
     lo, hi = speed_range(speed_kmh)
     settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
     problem, first, second = cycles.switch_at_symmetry_breaking(model.flow, sbp, SPEED, _scales(sbp), amplitude,
-                                                                coefficients=coefficients, label=describe_speed)
+                                                                segments=segments, coefficients=coefficients,
+                                                                label=describe_speed)
     branch = continuation(problem, first, second, settings, stop=amplitude_stop(max_amplitude),
                           progress=progress_bar(progress, settings.max_points, describe_speed, "asymmetric"))
     return wheelset_branch(branch)

@@ -274,8 +274,11 @@ class PeriodicOrbitProblem(ContinuationProblem):
                 tried.append(f"{size:.3g}: {err}")
                 continue
             second = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
+            distance = np.sqrt((u - u0) @ (self.weights * (u - u0)))
             try:
-                reason = None if reject is None else reject(second, size)
+                # the step fixes the distance along ``direction``; Newton may still have run off to another branch
+                reason = (f"jumped {distance / abs(h):.3g} steps away from the start (onto another branch)"
+                          if distance > JUMP_LIMIT * abs(h) else None if reject is None else reject(second, size))
             except RECOVERABLE as err:
                 reason = f"could not be checked: {err}"
             if reason is None:
@@ -327,6 +330,10 @@ def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index: int, scales: S
     return (problem, *problem.start_along(doubled, direction, amplitude, f"the flip at parameter {pd.parameter:.8g}"))
 
 
+JUMP_LIMIT = 3.0
+"""A first step onto a new branch whose corrected point lies more than this many step lengths from the start (in
+the continuation's weighted norm) has converged onto some other branch, and is refused."""
+
 ASYMMETRY_FLOOR = 1e-2
 """A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| (at the orbit's first point,
 its components weighted as the step weighs them) exceeds this fraction of its step: on the asymmetric branch it
@@ -363,7 +370,7 @@ def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: 
         # the cycle it reached is then its own mirror image half a period on, x(T/2) = S x(0).
         half = flow.run(candidate.state, candidate.period / 2, candidate.parameters).x
         gap = np.abs(units * (S @ half - candidate.state)).max()
-        if gap < ASYMMETRY_FLOOR * size:
+        if gap < ASYMMETRY_FLOOR * abs(size):
             return (f"came back to the symmetric branch (|S x(T/2) − x(0)| = {gap:.1e}, below "
                     f"{ASYMMETRY_FLOOR:g} × the step)")
         return None
