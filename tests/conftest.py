@@ -1,3 +1,6 @@
+import importlib
+import os
+
 import numpy as np
 import pytest
 
@@ -25,3 +28,19 @@ def model_extended():
 @pytest.fixture
 def rng():
     return np.random.default_rng(20221)
+
+
+def on_ci() -> bool:
+    """Whether this run is CI's (``CI=true``), where every dependency the README installs must be there."""
+    return os.environ.get("CI", "").lower() == "true"
+
+
+def import_or_skip(name: str, install: str):
+    """The module ``name``; where it is missing, the test module is skipped saying how to install it, except on CI,
+    where a missing dependency is a failure."""
+    try:
+        return importlib.import_module(name)
+    except ImportError as err:
+        if on_ci():
+            raise RuntimeError(f"{name} is not installed, but CI must run these tests ({install})") from err
+        pytest.skip(f"{name} is not installed: {install}", allow_module_level=True)

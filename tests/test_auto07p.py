@@ -4,7 +4,6 @@ bifpy compiles AUTO-07p from source (needs gfortran; the README's test command
 installs both).  Where it is missing the test is skipped with the reason,
 except on CI (``CI=true``), where it must run.
 """
-import os
 import sys
 from pathlib import Path
 
@@ -13,10 +12,11 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import auto07p  # noqa: E402
 
+from conftest import on_ci  # noqa: E402
 from wheelset.reproduction import paper_branch, paper_model  # noqa: E402
 
 if not auto07p.available():
-    if os.environ.get("CI", "").lower() == "true":
+    if on_ci():
         raise RuntimeError("bifpy (AUTO-07p) is not installed, but CI must run this cross-check")
     pytest.skip("bifpy (AUTO-07p) is not installed: `apt-get install gfortran && pip install bifpy==0.3.0`",
                 allow_module_level=True)

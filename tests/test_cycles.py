@@ -293,10 +293,18 @@ def test_wheelset_branch_is_confirmed_by_direct_simulation(wheelset_branch):
 
 def test_wheelset_branch_starts_at_the_hopf_point_and_folds(wheelset_branch):
     model, hopf, branch = wheelset_branch
-    # The first cycle (amplitude 1e-5 m) sits where the normal form puts it: Δv = −Re c1 |z|² / d1.
-    z = 1e-5 / (2 * abs(hopf.normal_form.q[0]))
-    assert branch.points[0].speed - hopf.speed == pytest.approx(-hopf.lyapunov * z ** 2 / hopf.transversality, rel=1e-2)
-    assert branch.points[0].period == pytest.approx(2 * np.pi / hopf.omega, rel=1e-3)
+    # The cycles the continuation found beyond its two starting ones (which are placed by the normal form) lie where
+    # the normal form puts them, Δv = −Re c1 |z|² / d1 with z = amplitude / (2|q_1|), to a relative error that falls
+    # with the amplitude A (like A: eq.(27) is not even, and its quadratic terms shift max |y| by O(|z|²)), and
+    # have the period 2π/ω to O(A²).
+    q = abs(hopf.normal_form.q[0])
+    small = [p for p in branch.points[2:] if p.amplitude < 2e-4]
+    assert len(small) >= 3
+    errors = [(p.speed - hopf.speed) / (-hopf.lyapunov * (p.amplitude / (2 * q)) ** 2 / hopf.transversality) - 1
+              for p in small]
+    millimetres = np.array([p.amplitude for p in small]) * 1e3
+    assert np.all(np.abs(errors) < 0.1 * millimetres) and np.all(np.diff(np.abs(errors)) > 0)
+    assert all(abs(p.period * hopf.omega / (2 * np.pi) - 1) < 0.02 * a ** 2 for p, a in zip(small, millimetres))
     # Multipliers come from the corrector's last evaluation, within ~1e-6 of the accepted cycle (palc),
     # so the trivial one is 1 to about 1e-6 of the spectral radius (a little worse beside a fold, where
     # the two multipliers near 1 are ill-conditioned); at a located flip, to rounding.

@@ -28,9 +28,14 @@ def test_wheelset_derivatives_match_finite_differences(model_extended, rng):
     assert np.allclose(D2, finite_difference(lambda z: field.jacobian(z, p), x, 1e-7), rtol=1e-5, atol=1e-6 * np.abs(D2).max())
     D3 = field.derivative(x, p, 3)
     assert np.allclose(D3, finite_difference(lambda z: field.derivative(z, p, 2), x, 1e-7), rtol=1e-4, atol=1e-5 * np.abs(D3).max())
+    # Every parameter column, each with a step that is never zero (Δr0 is 0 here), compared as the change of f for
+    # a relative change of the parameter (p_j ∂f/∂p_j, with |p_j| at least 1e-3): the Gaussians' shape parameters
+    # have derivatives near underflow whose own relative error means nothing.
     dp = field.parameter_jacobian(x, p)
-    fd = finite_difference(lambda q: field.rhs(x, q), p, 1e-4 * np.abs(p))
-    assert np.allclose(dp[:, 0], fd[:, 0], rtol=1e-6, atol=1e-12)
+    size = np.maximum(np.abs(p), 1e-3)
+    fd = finite_difference(lambda q: field.rhs(x, q), p, 1e-6 * size)
+    allowed = 1e-8 * np.abs(field.rhs(x, p)).max() + 1e-6 * np.abs(dp) * size
+    assert np.all(np.abs(dp - fd) * size <= allowed)
 
 
 def test_tensors_are_symmetric(model_extended):

@@ -18,10 +18,11 @@ from pathlib import Path
 
 import pytest
 
+from conftest import import_or_skip
 from test_browser import CHROMIUM, FLAGS, VIEWPORT
 
-playwright_api = pytest.importorskip("playwright.sync_api")
-pytest.importorskip("jupyterlab")
+playwright_api = import_or_skip("playwright.sync_api", "pip install -r environment.txt")
+import_or_skip("jupyterlab", "pip install jupyterlab==4.4.10")
 
 ROOT = Path(__file__).resolve().parents[1]
 TOKEN = "wheelset-test"

@@ -6,6 +6,7 @@ from wheelset import linear
 from wheelset.conicity import ExpressionConicity, type_a
 from wheelset.model import WheelsetModel
 from wheelset.parameters import DELTA1
+from wheelset.numerics import poincare_section
 from wheelset.numerics.normal_form import first_lyapunov_coefficient
 from wheelset.units import kmh_to_ms, ms_to_kmh
 
@@ -30,6 +31,17 @@ def test_jacobian_is_eq4(model_b):
     P, lam0 = model_b.parameters, model_b.lambda0
     for speed in (10.0, 25.0, 60.0):
         assert np.allclose(model_b.linearisation(speed=speed), linear.jacobian_at_origin(P.coefficients, lam0, speed))
+
+
+def test_the_divergence_is_the_creep_damping_everywhere(rng):
+    """tr f_x = −(a3 + a7)/v at any state, with eq.(27), F_T and a rolling-radius difference (a closed form against
+    the symbolic Jacobian): what Lyapunov exponents must sum to."""
+    from wheelset import conicity
+    model = WheelsetModel(conicity=conicity.type_b_extended(), lateral_force=True)
+    p = model.parameter_vector(speed_kmh=143.0, radius_difference_mm=-0.25)
+    for x in rng.normal(scale=[4e-3, 0.1, 2e-3, 0.05], size=(5, 4)):
+        trace = np.trace(model.field.jacobian(x, p))
+        assert trace == pytest.approx(linear.divergence(model.parameters.coefficients, kmh_to_ms(143.0)), rel=1e-12)
 
 
 def test_characteristic_polynomial_is_eq5(model_b):
@@ -140,15 +152,18 @@ def test_simulation_decays_below_and_grows_above_the_hopf_speed(model_b):
 
 
 def test_supercritical_cycle_amplitude_matches_normal_form(model_b):
-    """Independent check of l1: the attracting cycle just above v_b has |z|² ≈ −d1 Δv / Re c1."""
+    """Independent check of l1: the attracting cycle just above v_b, reached by simulation (LSODA; its maximum of y
+    located on the section ẏ = 0, not read off samples), has the amplitude 2|q_1|·√(−d1 Δv / Re c1) of the normal
+    form, to O(Δv): within 1.1e-4 at Δv = 8e-4 v_b and about a third of that at half the distance."""
     hopf = model_b.hopf()
-    dv = 2e-4 * hopf.speed
-    run = model_b.simulate([1e-4, 0, 0, 0], speed=hopf.speed + dv, t_end=600.0, samples=60001, rtol=1e-10,
-                           atol=1e-14)
-    amplitude = np.abs(run.y[0, -6000:]).max()
-    radius = np.sqrt(-hopf.transversality * dv / hopf.lyapunov)
-    predicted = 2 * radius * np.abs(hopf.normal_form.q[0])
-    assert amplitude == pytest.approx(predicted, rel=0.05)
+    errors = []
+    for fraction, settle in ((8e-4, 600.0), (4e-4, 1200.0)):   # the approach to the cycle slows like 1/Δv
+        dv = fraction * hopf.speed
+        predicted = 2 * np.abs(hopf.normal_form.q[0]) * np.sqrt(-hopf.transversality * dv / hopf.lyapunov)
+        (maximum,) = poincare_section(model_b.field, [predicted, 0, 0, 0], model_b.parameter_vector(speed=hopf.speed + dv),
+                                      component=1, crossings=1, transient=settle, upward=False)[:, 0]
+        errors.append(maximum / predicted - 1)
+    assert abs(errors[0]) < 3e-4 and abs(errors[1]) < 0.5 * abs(errors[0])
 
 
 def test_kmh_conversion():
@@ -237,6 +252,17 @@ def test_continuation_settings_reject_bad_values(settings, message):
 def test_old_positional_calls_name_the_keyword(model_b, call, keyword):
     """Speeds and creep coefficients are keywords that say their unit; the old positional call says which."""
     with pytest.raises(TypeError, match=f"takes these as keywords that say their unit: {keyword}"):
+        call(model_b)
+
+
+@pytest.mark.parametrize("call", [
+    lambda m: m.orbit_diagram(speed_kmh=[], x0=[1e-3, 0, 0, 0]),
+    lambda m: m.orbit_diagram(speed_kmh=120.0, x0=[1e-3, 0, 0, 0]),
+    lambda m: m.ramp(speed_kmh=[], x0=[1e-3, 0, 0, 0]),
+    lambda m: m.ramp(speed_kmh=120.0, f11_mn=[], x0=[1e-3, 0, 0, 0]),
+])
+def test_an_empty_or_scalar_ramp_is_named(model_b, call):
+    with pytest.raises(ValueError, match=r"(speed_kmh|f11_mn) must be a non-empty sequence"):
         call(model_b)
 
 

@@ -1,12 +1,12 @@
 import json
-import os
 import re
 from pathlib import Path
 
 import pytest
 
+from conftest import on_ci
 from wheelset import reproduction
-from wheelset.reproduction import registry
+from wheelset.reproduction import regression, registry
 from wheelset.reproduction.registry import PaperNumber, RegistryMismatch
 
 BOOK = Path(__file__).resolve().parents[1] / "book"
@@ -31,19 +31,29 @@ def test_every_checked_number_has_a_computation_and_vice_versa():
     assert checked == set(reproduction.COMPUTATIONS)
 
 
-def test_check_fails_on_contradiction():
+def test_comparison_with_the_paper_fails_on_contradiction():
     with pytest.raises(RegistryMismatch, match="exceeds the printed-digit tolerance"):
-        registry.check("s5.hopf_speed", 115.6210)
+        registry.compare_with_paper("s5.hopf_speed", 115.6210)
     with pytest.raises(RegistryMismatch, match="now within tolerance"):
-        registry.check("table2.vb.A3", 238.9269914)
+        registry.compare_with_paper("table2.vb.A3", 238.9269914)
     with pytest.raises(RegistryMismatch, match="accounts for"):
-        registry.check("table2.vb.A3", 239.0)
+        registry.compare_with_paper("table2.vb.A3", 239.0)
     with pytest.raises(RegistryMismatch, match="benchmark"):
-        registry.check("s52.cpc.elapsed", 102.4)
+        registry.compare_with_paper("s52.cpc.elapsed", 102.4)
     # A refuted claim (at most 6 mm) must stay refuted: a largest cycle within the bound contradicts the registry.
     with pytest.raises(RegistryMismatch, match="no longer refuted"):
-        registry.check("s52.fig7a.max_amplitude", 5.9)
-    assert not registry.check("s52.fig7a.max_amplitude", 7.3).within_tolerance
+        registry.compare_with_paper("s52.fig7a.max_amplitude", 5.9)
+    assert not registry.compare_with_paper("s52.fig7a.max_amplitude", 7.3).within_tolerance
+
+
+def test_check_also_fails_on_a_change_the_paper_cannot_see():
+    """s52.cpc1.coefficient (ours −93.1, the paper's −39.9) has a paper bound of 1.7, which alone lets anything
+    from −107.8 to +27.9 through, a change of sign included; the regression value does not."""
+    recorded = regression.load()["s52.cpc1.coefficient"].value
+    assert registry.check("s52.cpc1.coefficient", recorded).ours == recorded
+    registry.compare_with_paper("s52.cpc1.coefficient", 20.0)      # the paper's bound alone lets this pass
+    with pytest.raises(RegistryMismatch, match="recorded"):
+        registry.check("s52.cpc1.coefficient", 20.0)
 
 
 def test_every_number_is_in_exactly_one_report_category():
@@ -88,7 +98,7 @@ def test_registry_lists_exactly_the_numbers_the_paper_prints():
     it: a clone elsewhere does not have it and skips this test; on CI (``CI=true``) it is always there.
     """
     if not PAPER.is_file():
-        if os.environ.get("CI", "").lower() == "true":
+        if on_ci():
             pytest.fail(f"the paper's text is expected at {PAPER} on CI")
         pytest.skip(f"the paper's text is not beside this clone ({PAPER}); see the README")
     text = PAPER.read_text(encoding="utf-8").replace("−", "-")

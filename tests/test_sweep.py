@@ -2,7 +2,6 @@
 import subprocess
 import sys
 import textwrap
-import time
 
 import numpy as np
 import pytest
@@ -54,35 +53,33 @@ def test_a_store_resumes_and_a_code_change_recomputes(tmp_path):
 
 
 INTERRUPTED = """
-import sys, time
+import os, signal, sys
 from wheelset.numerics.sweeps import Grid, sweep
 
-def slow(a):
-    time.sleep(0.05)
+def square_until_killed(a):
+    if a == KILLED_AT:  # the process dies here, as under a power cut: no cleanup, no flush
+        os.kill(os.getpid(), signal.SIGKILL)
     return {"square": a * a}
 
-sweep(slow, Grid.of(a=range(60)), fields=("square",), workers=1, chunk=1, progress=False, store=sys.argv[1],
-      code=("wheelset.numerics.sweeps",))
+KILLED_AT = int(sys.argv[2])
+sweep(square_until_killed, Grid.of(a=range(60)), fields=("square",), workers=1, chunk=1, progress=False,
+      store=sys.argv[1], code=("wheelset.numerics.sweeps",))
 """
+KILLED_AT = 25
 
 
-def slow(a):
-    time.sleep(0.05)
+def square(a):
     return {"square": a * a}
 
 
 def test_an_interrupted_sweep_loses_nothing_and_recomputes_nothing_done(tmp_path):
     store, script = tmp_path / "map.jsonl", tmp_path / "run.py"
     script.write_text(textwrap.dedent(INTERRUPTED))
-    process = subprocess.Popen([sys.executable, str(script), str(store)])
-    deadline = time.time() + 60
-    while (not store.exists() or len(store.read_text().splitlines()) < 10) and time.time() < deadline:
-        time.sleep(0.05)
-    process.kill()
-    process.wait(timeout=30)
+    killed = subprocess.run([sys.executable, str(script), str(store), str(KILLED_AT)], timeout=300)
+    assert killed.returncode == -9
     stored = len({line for line in store.read_text().splitlines() if line.endswith("}")})
-    assert 10 <= stored < 60
-    resumed = sweep(slow, Grid.of(a=range(60)), fields=("square",), workers=1, progress=False, store=store,
+    assert stored == KILLED_AT        # every point before the one that killed it, each stored as its chunk returned
+    resumed = sweep(square, Grid.of(a=range(60)), fields=("square",), workers=1, progress=False, store=store,
                     code=CODE)
     assert (resumed.computed, resumed.reused) == (60 - stored, stored)
     assert resumed.table["square"].tolist() == [a * a for a in range(60)] and resumed.failed == 0

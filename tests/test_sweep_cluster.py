@@ -9,9 +9,10 @@ import cloudpickle
 import numpy as np
 import pytest
 
+from conftest import import_or_skip
 from wheelset.numerics.sweeps import Grid, sweep
 
-distributed = pytest.importorskip("distributed")
+distributed = import_or_skip("distributed", "pip install -r environment.txt")
 
 CODE = ("wheelset.numerics.sweeps",)
 GRID = Grid.of(a=np.arange(8.0), b=[0.5, 1.5, 2.5])

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from . import environment
 from .model import SPEED, HopfPoint, SpeedAndCreep, WheelsetModel
 from .numerics import cycles
-from .numerics.checks import positive
+from .numerics.checks import positive, whole
 from .numerics.kinds import Kind
 from .numerics.palc import continuation
 from .numerics.progress import ProgressBar
@@ -29,8 +29,8 @@ from .numerics.settings import ContinuationSettings
 from .numerics.shooting import Shooting
 from .units import keywords_only, m_to_mm, ms_to_kmh, speed_from, speed_range
 
-__all__ = ["Cycle", "SpecialCycle", "continue_cycles", "cycle_at", "switch_at_period_doubling",
-           "switch_at_symmetry_breaking"]
+__all__ = ["Cycle", "SpecialCycle", "continue_cycles", "cycle_at", "period_doubling_cascade",
+           "switch_at_period_doubling", "switch_at_symmetry_breaking"]
 
 
 @dataclass(frozen=True, repr=False)
@@ -144,6 +144,55 @@ def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, *, speed_k
     branch = continuation(problem, first, second, settings,
                           progress=progress_bar(progress, settings.max_points, describe_speed, "period 2"))
     return wheelset_branch(branch)
+
+
+POINTS_PER_LEVEL = 20
+"""At least how many cycles ``period_doubling_cascade`` places on each branch before its flip: enough to see the
+branch stable between its birth and its own flip."""
+
+FEIGENBAUM = 4.669201609
+"""Feigenbaum's δ: the limit of the ratio of successive intervals between the flips of a period-doubling cascade."""
+FEIGENBAUM_ALPHA = 2.502907875
+"""Feigenbaum's α: the limit of the ratio by which the doubled cycles' splitting shrinks from one flip to the next."""
+
+
+def _scaled(scale: float) -> ContinuationSettings:
+    default = ContinuationSettings()
+    return ContinuationSettings(max_points=20 * POINTS_PER_LEVEL, stop_after=1, step=scale * default.step,
+                                max_step=scale * default.max_step, min_step=scale * default.min_step)
+
+
+@keywords_only("speed_kmh", keep=2)
+def period_doubling_cascade(model: WheelsetModel, pd: SpecialCycle, *, speed_kmh, flips: int,
+                            amplitude: float = 2e-4) -> list[Branch]:
+    """The branches of a period-doubling cascade from the flip ``pd``: each period-doubled branch switched onto
+    at the last flip found and followed to its own first special point, ``flips`` times (or until a branch ends
+    without a flip), over ``speed_kmh = (low, high)``.
+
+    The intervals between the flips shrink (by Feigenbaum's ratio, 4.669, far down a cascade), and a branch
+    followed with the default steps would cross its flip in a step or two: a branch that reaches its flip with
+    fewer than ``POINTS_PER_LEVEL`` cycles is followed again with steps shortened in proportion, and the next
+    starts with its steps shortened by Feigenbaum's δ and its first step (``amplitude``, m, along the flip's
+    eigenfunction) by his α, as the doubled cycles split less at each flip.  Returns the branches; each one's
+    flip is its ``of_kind(Kind.PD)[0]``.
+    """
+    flips = whole(flips, "flips", minimum=1)
+    amplitude = positive(amplitude, "amplitude", "m")
+    found, branches, scale = pd, [], 1.0
+    for level in range(flips):
+        while True:
+            born = switch_at_period_doubling(model, found, speed_kmh=speed_kmh,
+                                             amplitude=amplitude / FEIGENBAUM_ALPHA ** level,
+                                             settings=_scaled(scale))
+            before = len(born.points) if not born.special else born.special[0].index
+            if before >= POINTS_PER_LEVEL or not born.of_kind(Kind.PD):
+                break
+            scale *= max(before, 1) / (2 * POINTS_PER_LEVEL)
+        branches.append(born)
+        if not born.of_kind(Kind.PD):
+            break
+        found, scale = born.of_kind(Kind.PD)[0], scale / FEIGENBAUM
+    return branches
 
 
 @keywords_only("speed_kmh", keep=2)

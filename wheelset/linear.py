@@ -1,5 +1,5 @@
-"""Closed forms of §3–§4.2: eqs.(5), (7), (8), ω0, (15), (16), (22) and (25); and the offset equilibrium of a
-rolling-radius difference.
+"""Closed forms of §3–§4.2: eqs.(5), (7), (8), ω0, (15), (16), (22) and (25); the divergence of the field; and the
+offset equilibrium of a rolling-radius difference.
 
 Everything here is a function of the coefficients ``a = (a1..a7)`` of eq.(4),
 ``λ0 = λ(0)`` and, where needed, the speed ``v`` (m/s).  These formulas are
@@ -25,6 +25,16 @@ def jacobian_at_origin(a, lam0: float, speed: float) -> np.ndarray:
                      [-a1 - a2 * lam0, -a3 / v, a3, 0.0],
                      [0.0, 0.0, 0.0, 1.0],
                      [-a4 * lam0, 0.0, -a5 + a6 * lam0, -a7 / v]])
+
+
+def divergence(a, speed: float) -> float:
+    """The divergence tr f_x of eq.(3) and eq.(26) at every state: −(a3 + a7)/v, the creep damping alone.
+
+    The speed enters ẋ2 and ẋ4 only through −a3x2/v and −a7x4/v; λ(x1), F_T(x1) and a rolling-radius difference
+    multiply x1 and x3, off the diagonal of f_x.  So the Lyapunov exponents of any trajectory sum to it
+    (Liouville's formula), and it is −c1 of eq.(5).
+    """
+    return -(a[2] + a[6]) / speed
 
 
 def offset_equilibrium(a, lam0: float, radius_difference: float) -> tuple[float, float]:

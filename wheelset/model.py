@@ -298,10 +298,15 @@ class WheelsetModel:
     def _ramped(self, speed_kmh, f11_mn):
         """(parameters at the first value, the index of the stepped one, the values in SI) of a ramp."""
         if np.ndim(f11_mn) == 1:
+            if len(f11_mn) == 0:
+                raise ValueError(f"f11_mn must be a non-empty sequence of creep coefficients in MN, got {f11_mn!r}")
             if np.ndim(speed_kmh) != 0:
                 raise TypeError("ramp one quantity: speed_kmh a sequence, or f11_mn a sequence at one speed_kmh")
             return (self.parameter_vector(speed_kmh=speed_kmh, f11_mn=f11_mn[0]), F11,
                     [f11_from(f) for f in f11_mn])
+        if np.ndim(speed_kmh) != 1 or len(speed_kmh) == 0:
+            raise ValueError(f"speed_kmh must be a non-empty sequence of speeds in km/h to step through (or f11_mn "
+                             f"a sequence of creep coefficients in MN at one speed_kmh), got {speed_kmh!r}")
         values = [kmh_to_ms(v) for v in speed_kmh]
         return self.parameter_vector(speed=values[0], f11_mn=f11_mn), SPEED, values
 

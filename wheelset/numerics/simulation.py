@@ -137,6 +137,8 @@ def stepped_ramp(field, x0, parameters, parameter_index: int, values, *, settle:
     if tail > settle:
         raise ValueError(f"tail ({tail:g} s) must not be longer than settle ({settle:g} s)")
     parameter_index = index(parameter_index, len(parameters), "parameter_index")
+    if np.ndim(values) != 1 or len(values) == 0:
+        raise ValueError(f"values must be a non-empty sequence of the parameter's values, got {values!r}")
     component = index(component, field.dim, "component")
     crossings = whole(crossings, "crossings", minimum=0)
     if crossings and section_component is None:

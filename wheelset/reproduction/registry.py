@@ -5,14 +5,15 @@ Each entry records where the number is printed, its units, its printed digits
 *role* (independent check, or calibration input of the Table 1
 reconstruction) and its *status* (reproduced, differs, pending, ...).
 
-``check(id, ours)`` compares a computed value with the paper and raises
+``check(id, ours)`` compares a computed value with the paper (``compare_with_paper``) and with our own recorded
+value (``regression.check``: a change of ours, even one the paper's digits cannot see, fails), and raises
 ``RegistryMismatch`` whenever the computation contradicts the status:
 
 * ``reproduced``: ``|ours − paper| ≤ tolerance``;
 * ``differs``: ``|ours − paper| > tolerance`` (else the registry is stale and
-  should say reproduced) and the relative difference is at most ``bound``, a
-  regression bound twice the difference reached (1.25 times above 10 %), so
-  that any change of our value is seen;
+  should say reproduced) and the relative difference is at most ``bound``, twice
+  the difference reached (1.25 times above 10 %): context, how far from the
+  paper we are, not a check of our value (the regression table is that);
 * ``refuted``: a claim (``basis = "claim"``) that ``ours`` contradicts by more
   than the tolerance.
 """
@@ -23,6 +24,8 @@ import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
+
+from . import regression
 
 ROLES = ("check", "calibration", "construction", "reference", "unavailable")
 """check: an independent reproduction; calibration: an input of the Table 1 reconstruction or its calibration,
@@ -173,7 +176,17 @@ def format_last_digits(units: float) -> str:
 
 
 def check(number_id: str, ours: float) -> CheckResult:
-    """Compare ``ours`` with the paper; raise ``RegistryMismatch`` on contradiction."""
+    """Compare ``ours`` with the paper and with our recorded value; raise ``RegistryMismatch`` on contradiction."""
+    result = compare_with_paper(number_id, ours)
+    try:
+        regression.check(number_id, ours)
+    except regression.RegressionMismatch as err:
+        raise RegistryMismatch(str(err)) from None
+    return result
+
+
+def compare_with_paper(number_id: str, ours: float) -> CheckResult:
+    """Compare ``ours`` with the paper alone; raise ``RegistryMismatch`` where it contradicts the status."""
     number = load()[number_id]
     result = CheckResult(number, float(ours))
     if not math.isfinite(result.ours):
