@@ -1,5 +1,9 @@
 import importlib
 import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -44,3 +48,31 @@ def import_or_skip(name: str, install: str):
         if on_ci():
             raise RuntimeError(f"{name} is not installed, but CI must run these tests ({install})") from err
         pytest.skip(f"{name} is not installed: {install}", allow_module_level=True)
+
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static/*", "book/_ext/*.py",
+           "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
+
+
+def newest_source() -> float:
+    return max(path.stat().st_mtime for pattern in SOURCES for path in ROOT.glob(pattern))
+
+
+@pytest.fixture(scope="session")
+def built_book(tmp_path_factory) -> Path:
+    """The book built as the README builds it (``_build``, with ``html`` and the executed notebooks in
+    ``jupyter_execute``): the clone's own build where it is newer than every source it was built from, else a new
+    one in a temporary folder.  The README runs the tests that need it after the parallel suite, so that the
+    build's kernels do not compete with nbval's."""
+    existing = ROOT / "_build"
+    # Sphinx rewrites only the pages whose sources changed, but .buildinfo at the end of every build.
+    stamp = existing / "html" / ".buildinfo"
+    if (existing / "html" / "index.html").exists() and stamp.exists() and stamp.stat().st_mtime > newest_source():
+        return existing
+    out = tmp_path_factory.mktemp("book")
+    jupyter_book = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
+    build = subprocess.run([jupyter_book, "build", "-W", "-n", "--keep-going", "--path-output", str(out), str(ROOT)],
+                           capture_output=True, text=True, timeout=3600)
+    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
+    return out / "_build"

@@ -2,7 +2,7 @@
 
 The book is built as the README builds it, into a temporary folder, unless
 ``_build/html`` is newer than every source it was built from (then that build
-is checked).  The README runs this module on its own, after the parallel
+is checked; ``conftest.built_book``).  The README runs this module on its own, after the parallel
 suite, so that the build's notebook kernels do not compete with nbval's.
 Every request that is not to a local file is aborted and recorded; a page
 fails if it asks the network for anything, logs a console error, shows raw
@@ -11,8 +11,6 @@ at 1300 px, or an image that does not decode.
 """
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -29,27 +27,9 @@ PAGES = [TOC["root"]] + [entry["file"] for part in TOC["parts"] for entry in par
 SLIDERS = ["book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2"]
 EXERCISES = ["book/toy_model", "book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2",
              "book/beyond_the_paper"]
-SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static/*", "book/_ext/*.py",
-           "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
-
-
-def newest_source() -> float:
-    return max(path.stat().st_mtime for pattern in SOURCES for path in ROOT.glob(pattern))
-
-
 @pytest.fixture(scope="module")
-def html(tmp_path_factory):
-    existing = ROOT / "_build" / "html"
-    # Sphinx rewrites only the pages whose sources changed, but .buildinfo at the end of every build.
-    stamp = existing / ".buildinfo"
-    if (existing / "index.html").exists() and stamp.exists() and stamp.stat().st_mtime > newest_source():
-        return existing
-    out = tmp_path_factory.mktemp("book")
-    jupyter_book = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
-    build = subprocess.run([jupyter_book, "build", "-W", "-n", "--keep-going", "--path-output", str(out), str(ROOT)],
-                           capture_output=True, text=True, timeout=3600)
-    assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
-    return out / "_build" / "html"
+def html(built_book):
+    return built_book / "html"
 
 
 @pytest.fixture(scope="module")

@@ -15,8 +15,10 @@ The public names, by layer (each module's docstring says the equation or method 
 * equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
   (``normal_form``, ``periodic_normal_form``);
 * time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``, ``period_on_section``
-  (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations:
-  ``lyapunov_exponents``, ``LyapunovSpectrum`` (``lyapunov``);
+  (``simulation``); Lyapunov exponents by Benettin's method on the flow's variational equations, and the largest
+  by the separation of two trajectories: ``lyapunov_exponents``, ``separation_exponent``, ``LyapunovSpectrum``
+  (``lyapunov``); the evidence for chaos, criterion by criterion: ``chaos_evidence``, ``ChaosEvidence``
+  (``chaos``);
 * parameter sweeps in this process, on a forked pool or on a Dask cluster, resumable: ``sweep``, ``Grid``,
   ``PointStatus``, ``SweepResult`` (``sweeps``);
 * errors: ``NumericsError`` and its subclasses (``errors``).
@@ -31,7 +33,8 @@ from .field import SymbolicVectorField, VectorField
 from .flow import Flow
 from .hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
 from .kinds import Kind
-from .lyapunov import LyapunovSpectrum, lyapunov_exponents
+from .chaos import ChaosEvidence, chaos_evidence
+from .lyapunov import LyapunovSpectrum, lyapunov_exponents, separation_exponent
 from .palc import continuation
 from .problem import ContinuationProblem, Evaluation, State
 from .progress import ProgressBar
@@ -43,11 +46,11 @@ from .sweeps import Grid, PointStatus, SweepResult, sweep
 from .torus import TorusCurveProblem
 from .tracking import track
 
-__all__ = ["Branch", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
+__all__ = ["Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
            "CurvePoint", "CurveScales", "CyclePoint", "Evaluation", "Event", "FlipCurveProblem", "Flow",
            "FoldCurveProblem", "Grid", "HopfPoint", "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError",
            "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State",
            "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
-           "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
-           "period_on_section", "poincare_section", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]
+           "chaos_evidence", "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
+           "period_on_section", "poincare_section", "separation_exponent", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]
