@@ -59,7 +59,7 @@ def main() -> dict:
 
     heavy(130.0, 0.0)  # fills the compiled-code cache and this process's model
     serial_task = timed(lambda: heavy(130.0, 0.3))
-    code = attractor_map.CODE
+    code = attractor_map.key()
     results = {"task_s": serial_task, "tasks": len(POINTS)}
     for workers in (1, 2):
         results[f"pool_{workers}_s"] = timed(lambda: sweep(heavy, POINTS, fields=attractor_map.FIELDS, code=code,

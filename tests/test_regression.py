@@ -47,11 +47,14 @@ def test_every_computed_registry_number_has_a_value_and_fails_when_moved_from_th
 
 
 def test_every_value_is_checked_somewhere():
-    """Each entry is a registry computation or is checked by name on a page of the book."""
+    """Each entry is a registry computation or is checked by name on a page of the book (an f-string's fields
+    stand for any text)."""
     sources = "".join("".join(cell["source"]) for notebook in BOOK.glob("*.ipynb")
                       for cell in json.loads(notebook.read_text())["cells"])
-    checked = set(re.findall(r'regression\.check\(\s*"([^"]+)"', sources)) | set(numbers.COMPUTATIONS)
-    assert set(regression.load()) - checked == set()
+    templates = re.findall(r'regression\.check\(\s*f?"([^"]+)"', sources)
+    patterns = [re.compile(re.sub(r"\\\{[^}]*\\\}", ".+", re.escape(t)) + "$") for t in templates]
+    unused = [i for i in regression.load() if i not in numbers.COMPUTATIONS and not any(p.match(i) for p in patterns)]
+    assert unused == []
 
 
 def test_unknown_ids_are_refused():

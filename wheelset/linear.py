@@ -1,5 +1,5 @@
-"""Closed forms of §3–§4.2: eqs.(5), (7), (8), ω0, (15), (16), (22) and (25); the divergence of the field; and the
-offset equilibrium of a rolling-radius difference.
+"""Closed forms of §3–§4.2: eqs.(5), (7), (8), ω0, (15), (16), (22) and (25); Klingel's frequency and how far the
+Hopf frequency lies from it; the divergence of the field; and the offset equilibrium of a rolling-radius difference.
 
 Everything here is a function of the coefficients ``a = (a1..a7)`` of eq.(4),
 ``λ0 = λ(0)`` and, where needed, the speed ``v`` (m/s).  These formulas are
@@ -25,6 +25,27 @@ def jacobian_at_origin(a, lam0: float, speed: float) -> np.ndarray:
                      [-a1 - a2 * lam0, -a3 / v, a3, 0.0],
                      [0.0, 0.0, 0.0, 1.0],
                      [-a4 * lam0, 0.0, -a5 + a6 * lam0, -a7 / v]])
+
+
+def klingel_frequency(a, lam0: float, speed: float) -> float:
+    """Klingel's kinematic frequency at ``speed``: ω_K = v √(λ0/(r0 b)) = v √(λ0 a4/a7), since a4/a7 = 1/(r0 b)."""
+    return speed * math.sqrt(lam0 * a[3] / a[6])
+
+
+def klingel_gap(a, lam0: float, speed: float) -> float:
+    """ω_K² − ω0² at the Hopf speed ``speed``, exactly: v_b² (p − q)² / (a3 + a7)².
+
+    Here p = a1 + a2λ0 and q = a5 − a6λ0 are the squared natural frequencies of the lateral and the yaw suspension
+    (with the gravitational stiffness), and ω0² = (q a3 + p a7)/(a3 + a7) is their mean weighted by the creep
+    coefficients (``hopf_frequency``): the suspension sets the frequency of hunting, whatever the speed.  From
+    P(iω0) = 0: the imaginary part gives that ω0²; the real part, c4 = ω0²(c2 − ω0²) with c4 = pq + a3a4λ0 and
+    c2 − ω0² = (p a3 + q a7)/(a3 + a7) + a3a7/v², gives a3a4λ0 = ω0² a3a7/v² + a3a7(p − q)²/(a3 + a7)², and
+    dividing by a3a7/v² this identity.  So v_b is where Klingel's frequency, which grows with the speed, has
+    reached the suspension's, and passed it by this much: not at all when p = q.
+    """
+    a1, a2, a3, a4, a5, a6, a7 = a
+    p, q = a1 + a2 * lam0, a5 - a6 * lam0
+    return speed ** 2 * (p - q) ** 2 / (a3 + a7) ** 2
 
 
 def divergence(a, speed: float) -> float:

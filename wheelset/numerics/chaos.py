@@ -34,6 +34,7 @@ import numpy as np
 from .checks import index, positive, whole
 from .lyapunov import LyapunovSpectrum, lyapunov_exponents, separation_exponent
 from .simulation import poincare_section
+from .sweeps import forked_map
 
 __all__ = ["AGREEMENT", "ChaosEvidence", "Criterion", "DRIFT_FRACTION", "LIOUVILLE_TOLERANCE", "MIN_CROSSINGS", "RETURN_TOLERANCE", "chaos_evidence"]
 
@@ -142,13 +143,14 @@ class ChaosEvidence:
 def chaos_evidence(flow, starts, parameters, *, time: float, separation_time: float, component: int,
                    section_component: int, interval: float = 0.5, transient: float = 0.0,
                    crossings: int = MIN_CROSSINGS, upward: bool = False, bound: float | None = None,
-                   divergence: float | None = None) -> ChaosEvidence:
+                   divergence: float | None = None, workers: int = 1) -> ChaosEvidence:
     """The evidence (module docstring) for the trajectories of ``flow`` from ``starts`` at ``parameters``.
 
     Each start runs for ``transient``, then Benettin's method averages over ``time``; the separation method runs
     over ``separation_time`` from the first start.  The section is ``x_section_component = 0`` crossed downward
     (``upward=False``: maxima of ``x_component`` when ``section_component`` is its velocity), ``crossings``
-    times; ``component`` is also the one whose size ``bound`` limits.
+    times; ``component`` is also the one whose size ``bound`` limits.  The runs are independent, and with
+    ``workers`` > 1 go to that many forked processes (``sweeps.forked_map``).
     """
     starts = [np.asarray(s, dtype=float) for s in starts]
     if len(starts) < 2:
@@ -160,10 +162,18 @@ def chaos_evidence(flow, starts, parameters, *, time: float, separation_time: fl
     if bound is not None:
         bound = positive(bound, "bound", "the state's units")
     p = np.asarray(parameters, dtype=float)
-    spectra = tuple(lyapunov_exponents(flow, x0, p, time=time, interval=interval, transient=transient,
-                                       track=component) for x0 in starts)
-    separation = separation_exponent(flow.field, starts[0], p, time=separation_time, interval=interval,
-                                     transient=transient)
-    section = poincare_section(flow.field, starts[0], p, component=section_component, crossings=crossings,
-                               transient=transient, upward=upward)[:, component]
-    return ChaosEvidence(spectra, separation, section, bound, divergence)
+
+    def run(task):
+        kind, x0 = task
+        if kind == "benettin":
+            return lyapunov_exponents(flow, x0, p, time=time, interval=interval, transient=transient, track=component)
+        if kind == "separation":
+            return separation_exponent(flow.field, x0, p, time=separation_time, interval=interval,
+                                       transient=transient)
+        return poincare_section(flow.field, x0, p, component=section_component, crossings=crossings,
+                                transient=transient, upward=upward)[:, component]
+
+    # the slowest first, so that the pool's workers finish together
+    tasks = [("section", starts[0]), ("separation", starts[0])] + [("benettin", x0) for x0 in starts]
+    section, separation, *spectra = forked_map(run, tasks, workers)
+    return ChaosEvidence(tuple(spectra), separation, section, bound, divergence)

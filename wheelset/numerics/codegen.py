@@ -45,13 +45,19 @@ def integrator_source() -> str:
     return "\n".join(imports) + "\n\n" + body
 
 
+def expressions_key(field) -> str:
+    """SHA-256 of what defines the field itself: its expressions, state and parameters (not how it is compiled)."""
+    parts = [sp.srepr(field.expressions), repr([str(s) for s in field.state]), repr([str(s) for s in field.parameters])]
+    return hashlib.sha256("\n".join(parts).encode()).hexdigest()
+
+
 def field_key(field) -> str:
-    """SHA-256 of everything the generated code depends on."""
+    """SHA-256 of everything the generated code depends on: the field, the generator, the integrator and the
+    versions of the tools that compile it."""
     import numba
 
     parts = [GENERATOR_VERSION, integrator_source(), numba.__version__, np.__version__, platform.python_version(),
-             platform.machine(), sp.srepr(field.expressions), repr([str(s) for s in field.state]),
-             repr([str(s) for s in field.parameters])]
+             platform.machine(), expressions_key(field)]
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 

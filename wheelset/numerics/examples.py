@@ -19,8 +19,14 @@
   equivariant under S = −I when ε = 0: a symmetry-breaking pitchfork of cycles at μ = 0; the asymmetric cycles
   by quadrature (κ = 1) or in closed form (κ = 0), and for κ = 0 the imperfect pitchfork (ε ≠ 0) in closed form.
 * ``half_twist``: around the unit circle of (x, y), a plane that turns by half a revolution per revolution,
-  growing at ``rate`` with a cubic term ``c``: the multiplier −e^{2π·rate}; rate = μ gives a flip at μ = 0 whose
-  map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c itself.
+  growing at ``rate`` with a cubic term ``c`` (and a quintic ``−e u⁵``): the multiplier −e^{2π·rate}; rate = μ
+  gives a flip at μ = 0 whose map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c
+  itself; the period-2 cycles have amplitude u with μ + cu² − eu⁴ = 0, so for c > 0 and e > 0 the flip is
+  subcritical, and the period-2 cycles turn back at a fold at μ = −c²/(4e), where large stable ones begin;
+* ``exact_torus``: around the same circle, a transverse plane in which z = (ρ − 1) + iZ obeys
+  ż = (μ + iν)z + c|z|²z: the circle is a cycle with the multipliers e^{2π(μ ± iν)}, a Neimark–Sacker (torus)
+  bifurcation at μ = 0 with the angle 2πν, and for c < 0 and μ > 0 a stable invariant torus |z| = √(−μ/c), which
+  cuts the section θ = 0 in a circle.
 """
 from __future__ import annotations
 
@@ -66,9 +72,9 @@ def lorenz() -> SymbolicVectorField:
     return SymbolicVectorField([sigma * (y - x), x * (rho - z) - y, x * y - beta * z], (x, y, z), (sigma, rho, beta))
 
 
-def half_twist(rate, c: float, parameters) -> SymbolicVectorField:
-    """The half-twisting plane in (X, Y, Z) around the unit circle: u̇ = rate·u + cu³, ẇ = −w, θ̇ = 1 in the
-    turning frame, written with cos θ, sin θ only (smooth away from the axis)."""
+def half_twist(rate, c: float, parameters, quintic: float = 0.0) -> SymbolicVectorField:
+    """The half-twisting plane in (X, Y, Z) around the unit circle: u̇ = rate·u + cu³ − e u⁵ (e = ``quintic``),
+    ẇ = −w, θ̇ = 1 in the turning frame, written with cos θ, sin θ only (smooth away from the axis)."""
     X, Y, Z = sp.symbols("X Y Z")
     rho = sp.sqrt(X ** 2 + Y ** 2)
     C, S = X / rho, Y / rho
@@ -77,15 +83,28 @@ def half_twist(rate, c: float, parameters) -> SymbolicVectorField:
     u_cos, u_sin = a * cos2 + b * sincos, a * sincos + b * sin2
     w_sin, w_cos = -a * sin2 + b * sincos, -a * sincos + b * cos2
     u2 = a ** 2 * cos2 + 2 * a * b * sincos + b ** 2 * sin2
-    adot = (rate + c * u2) * u_cos + w_sin - b / 2
-    bdot = (rate + c * u2) * u_sin - w_cos + a / 2
+    growth = rate + c * u2 - sp.nsimplify(quintic) * u2 ** 2
+    adot = growth * u_cos + w_sin - b / 2
+    bdot = growth * u_sin - w_cos + a / 2
     return SymbolicVectorField([adot * C - (1 + a) * S, adot * S + (1 + a) * C, bdot], (X, Y, Z), tuple(parameters))
 
 
-def exact_flip(c: float = 0.7) -> SymbolicVectorField:
+def exact_flip(c: float = 0.7, quintic: float = 0.0) -> SymbolicVectorField:
     """``half_twist`` with rate μ: a flip of cycles at μ = 0, T = 2π."""
     mu = sp.Symbol("mu")
-    return half_twist(mu, c, (mu,))
+    return half_twist(mu, c, (mu,), quintic)
+
+
+def exact_torus(c: float = -1.0, nu: float = 0.3) -> SymbolicVectorField:
+    """The torus bifurcation above in (X, Y, Z); parameter μ."""
+    X, Y, Z, mu = sp.symbols("X Y Z mu")
+    rho = sp.sqrt(X ** 2 + Y ** 2)
+    C, S = X / rho, Y / rho
+    a, b = rho - 1, Z
+    growth = mu + sp.nsimplify(c) * (a ** 2 + b ** 2)
+    adot = growth * a - sp.nsimplify(nu) * b
+    bdot = growth * b + sp.nsimplify(nu) * a
+    return SymbolicVectorField([adot * C - (1 + a) * S, adot * S + (1 + a) * C, bdot], (X, Y, Z), (mu,))
 
 
 MONOMIALS = (x ** 2, x * y, y ** 2, x ** 3, x ** 2 * y, x * y ** 2, y ** 3)

@@ -20,11 +20,12 @@ Points go to the workers in chunks of ``chunk`` points, so that scheduling costs
 (default: four chunks per worker, but at most ``MAX_CHUNK`` points, so that an interruption loses little).
 
 **Resuming.**  With ``store=`` a file path, every point is appended to that file (one JSON line, flushed and
-synced) as soon as its chunk returns, keyed by its parameters and by ``code_hash(code)``, a hash of the source
-of the modules the computation uses (``code``; by default the module that defines ``compute``, or the
-function's own source if it has no module file, as in a notebook), not of the commit: an unrelated change does not invalidate a long map, a change to the computation recomputes it.  A
-sweep started again with the same store computes only the points it does not find there, so an interrupted
-sweep loses at most the chunks that were running.
+synced) as soon as its chunk returns, keyed by its parameters and by what the computation depends on: ``code``,
+either a string the caller makes of what defines a result (as ``reproduction.attractor_map.key`` does), or the
+modules whose source is hashed (``code_hash``; by default the module that defines ``compute``, or the function's
+own source if it has no module file, as in a notebook), not the commit: an unrelated change does not invalidate
+a long map, a change to the computation recomputes it.  A sweep started again with the same store computes only
+the points it does not find there, so an interrupted sweep loses at most the chunks that were running.
 """
 from __future__ import annotations
 
@@ -187,7 +188,7 @@ class SweepResult:
     grid: Grid
     fields: tuple
     code: str
-    """``code_hash`` of the modules the computation uses."""
+    """What the computation depends on: the caller's key, or ``code_hash`` of its modules."""
     computed: int
     """Points computed by this call."""
     reused: int
@@ -235,7 +236,7 @@ def sweep(compute, grid: Grid, *, fields, code=(), store=None, client=None, work
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"workers must be at least 1, got {workers}")
-    code = code_hash(*code) if code else _hash_of(compute)
+    code = code if isinstance(code, str) else code_hash(*code) if code else _hash_of(compute)
     names, points = grid.names, grid.points()
     path = None if store is None else Path(store)
     done = _load(path, code) if path is not None else {}

@@ -15,11 +15,18 @@ settled point from a slow transient, near a bifurcation: ``settled(row)`` is Fal
 difference inside a region from one at its boundary).
 
 ``attractor_at(speed_kmh, radius_difference_mm, settle)`` is the sweep's computation (``numerics.sweeps``);
-``STORED`` is the fine map kept in the repository with the command, code hash and grid that made it.
+``STORED`` is the fine map kept in the repository with the command, grid and ``key`` that made it.  The key is
+what defines a row, and nothing else: the field's expressions (``codegen.expressions_key``), Table 1's values, the
+settings of a run and the source of the functions that simulate and classify it (``key``), so that a change of
+any of them is seen and a refactoring elsewhere does not force 4961 runs again.  The book asserts it against the
+code it builds with, and recomputes every point a sentence names (the stored map draws the figure only).
 """
 from __future__ import annotations
 
+import hashlib
+import inspect
 import json
+from dataclasses import asdict
 from enum import IntEnum
 from functools import lru_cache
 from importlib import resources
@@ -27,7 +34,9 @@ from importlib import resources
 import numpy as np
 
 from .. import conicity
+from .. import model as wheelset_model
 from ..model import WheelsetModel
+from ..numerics import codegen, simulation
 from ..numerics.simulation import period_on_section
 from ..numerics.sweeps import Grid, sweep, table_dtype
 
@@ -42,6 +51,8 @@ DRIFT_LIMIT = 1e-3
 """Relative change of the amplitude between the last two windows above which a point has not settled."""
 BOUND = 0.008
 """|y| (m) at which a run ends as an escape."""
+SETTLE = 40.0
+"""Seconds each run lasts (``attractor_at``'s default)."""
 FIELDS = ("attractor", "period", "amplitude", "drift")
 STORED = "attractor_map_fine.json"
 """The fine map, in ``wheelset/data``."""
@@ -73,7 +84,7 @@ def classify(y: np.ndarray, window: int) -> dict:
             "drift": abs(amplitude - before) / amplitude}
 
 
-def attractor_at(speed_kmh: float, radius_difference_mm: float, settle: float = 40.0) -> dict:
+def attractor_at(speed_kmh: float, radius_difference_mm: float, settle: float = SETTLE) -> dict:
     """The attractor reached from ``KICK`` beside the equilibrium at this speed (km/h) and Δr₀ (mm)."""
     wheelset = model()
     start = wheelset.equilibrium(speed_kmh=speed_kmh, radius_difference_mm=radius_difference_mm)
@@ -95,12 +106,25 @@ def grid(speed_step_kmh: float, offset_step_mm: float) -> Grid:
 
 def compute(speed_step_kmh: float, offset_step_mm: float, **options):
     """The map on ``grid(speed_step_kmh, offset_step_mm)`` (``options`` go to ``numerics.sweeps.sweep``)."""
-    return sweep(attractor_at, grid(speed_step_kmh, offset_step_mm), fields=FIELDS, code=CODE, **options)
+    return sweep(attractor_at, grid(speed_step_kmh, offset_step_mm), fields=FIELDS, code=key(), **options)
 
 
-CODE = ("wheelset.reproduction.attractor_map", "wheelset.model", "wheelset.conicity", "wheelset.numerics.simulation",
-        "wheelset.numerics.codegen", "wheelset.numerics.field")
-"""The modules a point's result depends on (their source is hashed into the stored map's key)."""
+def _code_of_a_row() -> list:
+    """The functions a row's value depends on: this module's run and classification, the model's simulation and
+    the integrator they call."""
+    return [attractor_at, classify, period_on_section, WheelsetModel.simulate, WheelsetModel.equilibrium,
+            simulation.simulate, simulation._reaching, simulation._comes_near, simulation._result]
+
+
+def key() -> str:
+    """What defines a row of a map (module docstring), hashed: the stored map's rows hold for this key."""
+    wheelset = model()
+    parts = {"field": codegen.expressions_key(wheelset.field), "parameters": asdict(wheelset.parameters),
+             "conicity": repr(wheelset.conicity),
+             "settings": {"kick": KICK, "tail": TAIL, "samples_per_second": SAMPLES_PER_SECOND,
+                          "distinct_fraction": DISTINCT_FRACTION, "bound": BOUND, "settle": SETTLE},
+             "code": [inspect.getsource(function) for function in _code_of_a_row()]}
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def settled(row) -> bool:
@@ -140,8 +164,8 @@ def disagreements(table: np.ndarray, fine: np.ndarray, shape: tuple[int, int]) -
 
 
 def save(result, path, command: str) -> None:
-    """A map as JSON with the command, the code hash and the grid that made it."""
-    payload = {"command": command, "code": result.code, "grid": {n: list(v) for n, v in result.grid.axes},
+    """A map as JSON with the command, the key and the grid that made it."""
+    payload = {"command": command, "key": result.code, "grid": {n: list(v) for n, v in result.grid.axes},
                "fields": list(result.fields), "rows": [list(map(_plain, row)) for row in result.table.tolist()]}
     with open(path, "w") as handle:
         json.dump(payload, handle)
@@ -152,10 +176,10 @@ def _plain(value):
 
 
 def load_stored() -> tuple[dict, np.ndarray]:
-    """The stored fine map: (its command, code hash and grid; its table)."""
+    """The stored fine map: (its command, key and grid; its table)."""
     payload = json.loads(resources.files("wheelset.data").joinpath(STORED).read_text())
     table = np.array([tuple(row) for row in payload["rows"]], dtype=table_dtype(payload["grid"], payload["fields"]))
-    return {k: payload[k] for k in ("command", "code", "grid")}, table
+    return {k: payload[k] for k in ("command", "key", "grid")}, table
 
 
 def main(argv=None) -> None:

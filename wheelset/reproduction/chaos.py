@@ -54,11 +54,16 @@ class Case:
     def model(self) -> WheelsetModel:
         return _model(self.even)
 
+    @property
+    def at(self) -> dict:
+        """The keywords of the point: ``model.simulate(x, **case.at, ...)``."""
+        return {"speed_kmh": self.speed_kmh, "radius_difference_mm": self.radius_difference_mm}
+
     def parameters(self) -> np.ndarray:
-        return self.model.parameter_vector(speed_kmh=self.speed_kmh, radius_difference_mm=self.radius_difference_mm)
+        return self.model.parameter_vector(**self.at)
 
     def starts(self) -> list[np.ndarray]:
-        rest = self.model.equilibrium(speed_kmh=self.speed_kmh, radius_difference_mm=self.radius_difference_mm)
+        rest = self.model.equilibrium(**self.at)
         return [rest + np.array([kick, 0.0, 0.0, 0.0]) for kick in self.kicks]
 
     def divergence(self) -> float:
@@ -79,7 +84,7 @@ def evidence(case: Case, time: float = PAGE_RUN, separation_time: float = SEPARA
     """The evidence for chaos at ``case`` (``numerics.chaos_evidence``: y at the maxima of y as the section)."""
     return chaos_evidence(case.model.flow, case.starts(), case.parameters(), time=time,
                           separation_time=separation_time, component=0, section_component=1, interval=INTERVAL,
-                          transient=TRANSIENT, bound=BOUND, divergence=case.divergence())
+                          transient=TRANSIENT, bound=BOUND, divergence=case.divergence(), workers=2)
 
 
 def table(found: ChaosEvidence) -> Table:

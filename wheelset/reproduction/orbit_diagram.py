@@ -37,8 +37,10 @@ def period(values) -> int:
 
 
 def section_values(model, cycle, crossings: int, mirrored: bool = False) -> np.ndarray:
-    """y (mm) at ``crossings`` successive maxima of the cycle (of its mirror image, if ``mirrored``)."""
-    cut = poincare_section(model.field, cycle.orbit.state, cycle.parameters, component=1, crossings=crossings,
+    """y (mm) at ``crossings`` successive maxima of the cycle (a point of a branch, or a ``PeriodicOrbit``; of its
+    mirror image, if ``mirrored``)."""
+    orbit = getattr(cycle, "orbit", cycle)
+    cut = poincare_section(model.field, orbit.state, orbit.parameters, component=1, crossings=crossings,
                            upward=mirrored)
     return MM_PER_M * (-1.0 if mirrored else 1.0) * cut[:, 0]
 
