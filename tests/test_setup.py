@@ -35,7 +35,7 @@ def test_ci_runs_the_browser_tests_even_when_the_unit_tests_fail():
         done = subprocess.run(["bash", "-c", script], cwd=tmp)
         calls = (Path(tmp) / "calls").read_text().splitlines()
     assert done.returncode != 0, "a failing unit-test part must fail the command"
-    assert len(calls) == 2 and calls[1].endswith("tests/test_browser.py tests/test_jupyterlab.py")
+    assert len(calls) == 2 and calls[1].endswith("tests/test_browser.py tests/test_prose.py tests/test_jupyterlab.py")
 
 
 def test_the_book_does_not_read_an_environment_inside_the_clone(tmp_path):

@@ -72,8 +72,9 @@ def test_the_family_is_not_pinned_in_r0b():
     family meets Table 2's floor and the three Hopf values over at least r0·b ∈ [0.333, 0.353] m²: the paper's
     numbers leave r0·b free far beyond the probe the sensitivities use."""
     R = Parameters.reconstruction()
-    low, high = reconstruction.family_edges(R, step=2.5e-4, resolution=3e-5, limits=(0.333, 0.353))
-    assert low <= 0.333 + 1e-9 and high >= 0.353 - 1e-9
+    span = reconstruction.FAMILY_SPAN_R0B
+    low, high = reconstruction.family_edges(R, step=2.5e-4, resolution=3e-5, limits=span)
+    assert low <= span[0] + 1e-9 and high >= span[1] - 1e-9
 
 
 def test_the_bound_formula_is_eq8():

@@ -4,8 +4,9 @@ The reconstruction (``reconstruction.family_member``) fits ``(a1..a7, m)`` to
 Table 2 and the three Hopf values.  Three directions remain that those
 numbers do not pin:
 
-* ``r0_b``, the family coordinate r0·b (m²); fits exist only for
-  r0·b ≈ 0.3385–0.344 m² on the branch a1 < a5;
+* ``r0_b``, the family coordinate r0·b (m²); on the branch a1 < a5, members that meet Table 2's floor and the
+  three Hopf values exist over at least r0·b ∈ [0.333, 0.353] m² (``tests/test_table1.py``; an earlier, coarser
+  scan had found 0.3385–0.344);
 * ``q`` of eq.(8), which Table 2 fixes only to 0.0150 ± 0.0007;
 * ``delta2``, δ2 of F_T (N/m⁵), printed to two digits (1.6e15 ± 3 %); only
   δ1/m is fixed (by the Hopf coefficient of §5), so the soft direction is

@@ -154,6 +154,10 @@ TABLE2_ROWS = tuple([(f"table2.vb.A{k}", type_a(w)) for k, w in enumerate(TYPE_A
                     + [(f"table2.vb.B{k}", type_b(A)) for k, A in enumerate(TYPE_B_AMPLITUDES, start=1)])
 """Registry ids of Table 2's speeds and their conicities (eqs.23–24)."""
 
+FAMILY_SPAN_R0B = (0.333, 0.353)
+"""r0·b (m²) over which ``tests/test_table1.py`` walks the family and finds members meeting Table 2's floor and the
+three Hopf values: the family exists at least there."""
+
 HOPF_CONSTRAINTS = (("s42.lyapunov.A1", type_a(TYPE_A_WIDTHS[0]), False),
                     ("s42.lyapunov.B", type_b(TYPE_B_AMPLITUDES[0]), False),
                     ("s5.lyapunov", type_b_extended(), True))
