@@ -209,6 +209,24 @@ class CompiledField:
             raise ValueError(f"{what} must have shape ({size},), got {array.shape}")
         return array
 
+    def evaluators(self, p):
+        """``(rhs(x), jacobian(x))`` at fixed ``p``, calling the compiled functions with no checks per call."""
+        p = np.ascontiguousarray(self._vector(p, self.npar, "p"))
+        self._call("f", np.zeros(self.dim), p, np.empty(self.dim))        # loads (or repairs) numba's cache once
+        f, jac, n = self.module.f, self.module.jac, self.dim
+
+        def rhs(x):
+            out = np.empty(n)
+            f(x, p, out)
+            return out
+
+        def jacobian(x):
+            out = np.empty(n * n)
+            jac(x, p, out)
+            return out.reshape(n, n)
+        self._call("jac", np.zeros(self.dim), p, np.empty(self.dim * self.dim))
+        return rhs, jacobian
+
     def rhs(self, x, p) -> np.ndarray:
         """f(x, p)."""
         out = np.empty(self.dim)

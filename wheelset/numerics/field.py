@@ -59,6 +59,11 @@ class VectorField:
         """The symmetric tensor ``D_x^order f(x, p)`` (rule 6)."""
         raise NotImplementedError
 
+    def evaluators(self, p):
+        """``(rhs, jacobian)``, functions of ``x`` alone at the fixed parameters ``p``, for an integrator's inner
+        loop (a subclass may make them faster than ``rhs(x, p)``; by default they are those)."""
+        return (lambda x: self.rhs(x, p)), (lambda x: self.jacobian(x, p))
+
     def parameter_index(self, name: str) -> int:
         """Position of the parameter called ``name`` in the parameter vector."""
         try:
@@ -143,6 +148,11 @@ class SymbolicVectorField(VectorField):
     def rhs(self, x, p):
         """f(x, p), compiled."""
         return self.compiled.rhs(x, p)
+
+    def evaluators(self, p):
+        """``(rhs, jacobian)`` at the fixed parameters ``p``: the compiled functions called directly, with no
+        checks per call (``p`` is checked once here), for the inner loops of LSODA and the other integrators."""
+        return self.compiled.evaluators(p)
 
     def jacobian(self, x, p):
         """f_x(x, p), shape (n, n)."""

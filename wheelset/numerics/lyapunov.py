@@ -135,14 +135,15 @@ def separation_exponent(field, x0, parameters, *, time: float, interval: float =
     x = vector(x0, field.dim, "x0")
     p = np.asarray(parameters, dtype=float)
     n = field.dim
+    rhs, jacobian = field.evaluators(p)
 
     def pair(state, t):
-        return np.concatenate([field.rhs(state[:n], p), field.rhs(state[n:], p)])
+        return np.concatenate([rhs(np.ascontiguousarray(state[:n])), rhs(np.ascontiguousarray(state[n:]))])
 
     def pair_jacobian(state, t):
-        jacobian = np.zeros((2 * n, 2 * n))
-        jacobian[:n, :n], jacobian[n:, n:] = field.jacobian(state[:n], p), field.jacobian(state[n:], p)
-        return jacobian
+        both = np.zeros((2 * n, 2 * n))
+        both[:n, :n], both[n:, n:] = jacobian(np.ascontiguousarray(state[:n])), jacobian(np.ascontiguousarray(state[n:]))
+        return both
 
     def advance(state, duration):
         y, info = odeint(pair, state, [0.0, duration], Dfun=pair_jacobian, rtol=rtol, atol=atol,

@@ -52,19 +52,20 @@ def simulate(field, x0, parameters, t_end: float, *, samples: int = 2000, rtol: 
     samples = whole(samples, "samples", minimum=2)
     p = np.asarray(parameters, dtype=float)
     reached = None if bound is None else _reaching(field, bound)
+    rhs, jacobian = field.evaluators(p)
     times = np.linspace(0.0, t_end, samples)
     states, nfev, start = [x0[None, :]], 0, 0
     while start < samples - 1:
         stop = samples - 1 if reached is None else min(start + CHUNK_SAMPLES, samples - 1)
         chunk = times[start:stop + 1]
-        y, info = odeint(lambda x, t: field.rhs(x, p), states[-1][-1], chunk, Dfun=lambda x, t: field.jacobian(x, p),
+        y, info = odeint(lambda x, t: rhs(x), states[-1][-1], chunk, Dfun=lambda x, t: jacobian(x),
                          rtol=rtol, atol=atol, full_output=True, mxstep=MAX_STEPS_BETWEEN_SAMPLES)
         if info["message"] != "Integration successful.":
             raise IntegrationError(f"time integration failed near t = {chunk[-1]:g} at parameters {p}: {info['message']}")
         nfev += int(info["nfe"][-1])
         if reached is not None and _comes_near(field, p, chunk, y, reached):
-            exact = solve_ivp(lambda t, x: field.rhs(x, p), (chunk[0], chunk[-1]), y[0], method="LSODA",
-                              jac=lambda t, x: field.jacobian(x, p), events=reached, t_eval=chunk, rtol=rtol, atol=atol)
+            exact = solve_ivp(lambda t, x: rhs(x), (chunk[0], chunk[-1]), y[0], method="LSODA",
+                              jac=lambda t, x: jacobian(x), events=reached, t_eval=chunk, rtol=rtol, atol=atol)
             if exact.status < 0:
                 raise IntegrationError(f"time integration failed at parameters {p}: {exact.message}")
             nfev += exact.nfev
@@ -201,21 +202,60 @@ def poincare_section(field, x0, parameters, *, component: int, level: float = 0.
     return np.array(found)
 
 
+SECTION_SAMPLES = 256
+"""Samples per span in which ``_crossings`` looks for sign changes (each span at most ``SECTION_SPAN`` long)."""
+SECTION_SPAN = 4.0
+"""The longest span, in time units of the field, that ``_crossings`` samples at once: samples at most 1/64 apart."""
+
+
+def _hermite_roots(g0, g1, d0, d1, upward: bool) -> list[float]:
+    """Where in (0, 1] the cubic Hermite interpolant of g (values g0, g1, slopes d0, d1 scaled to the interval)
+    crosses 0 in the section's direction: the candidates, in order, that a located event refines."""
+    # p(s) = a s³ + b s² + c s + g0
+    a, b, c = 2 * g0 + d0 - 2 * g1 + d1, -3 * g0 - 2 * d0 + 3 * g1 - d1, d0
+    roots = np.roots([a, b, c, g0]) if abs(a) > 1e-300 else np.roots([b, c, g0])
+    found = []
+    for r in sorted(r.real for r in np.atleast_1d(roots) if abs(r.imag) < 1e-9 and 0.0 < r.real <= 1.0):
+        slope = 3 * a * r * r + 2 * b * r + c
+        if (slope > 0) == upward and slope != 0:
+            found.append(r)
+    return found
+
+
 def _crossings(field, x, p, component, level, crossings, upward, limit, rtol, atol):
     """Up to ``crossings`` states where the trajectory from ``x`` crosses the section within ``limit`` seconds,
-    and the state where it stopped."""
+    and the state where it stopped.
+
+    The trajectory is sampled by LSODA's compiled loop (``odeint``), ``SECTION_SAMPLES`` points per span; a
+    crossing is sought between samples by the cubic Hermite interpolant of ``x_c − level`` (values and slopes), which
+    also sees two crossings between the same two samples, and is then located by LSODA's event finder
+    (``solve_ivp``) on that interval alone, from the sample before it: exact to the tolerances, at the cost of a
+    few steps per crossing rather than a Python step over the whole trajectory."""
     def section(t, state):
         return state[component] - level
     section.direction = 1.0 if upward else -1.0
-    # The spans grow from a short one, so that a few crossings cost a few periods, not a long fixed span.
-    found, clock, chunk = [], 0.0, 1.0
+    rhs, jacobian = field.evaluators(p)
+    found, clock, span = [], 0.0, 1.0
     while len(found) < crossings and clock < limit:
-        span = min(chunk, limit - clock)
-        result = solve_ivp(lambda t, s: field.rhs(s, p), (0.0, span), x, method="LSODA",
-                           jac=lambda t, s: field.jacobian(s, p), events=section, rtol=rtol, atol=atol)
-        if result.status < 0:
-            raise IntegrationError(f"time integration failed at parameters {p}: {result.message}")
-        # A start on the section is not a crossing.
-        found.extend(y for t, y in zip(result.t_events[0], result.y_events[0]) if clock > 0 or t > 0)
-        x, clock, chunk = result.y[:, -1], clock + span, 2 * chunk
-    return found[:crossings], (found[crossings - 1] if len(found) >= crossings else x)
+        span = min(span, limit - clock, SECTION_SPAN)
+        times = np.linspace(0.0, span, SECTION_SAMPLES + 1)
+        states, info = odeint(lambda state, t: rhs(state), x, times, Dfun=lambda state, t: jacobian(state),
+                              rtol=rtol, atol=atol, full_output=True, mxstep=MAX_STEPS_BETWEEN_SAMPLES)
+        if info["message"] != "Integration successful.":
+            raise IntegrationError(f"time integration failed at parameters {p}: {info['message']}")
+        g = states[:, component] - level
+        slopes = np.array([rhs(state)[component] for state in states]) * (times[1] - times[0])
+        for k in range(SECTION_SAMPLES):
+            if len(found) >= crossings:
+                break
+            if not _hermite_roots(g[k], g[k + 1], slopes[k], slopes[k + 1], upward):
+                continue
+            located = solve_ivp(lambda t, s: rhs(s), (times[k], times[k + 1]), states[k], method="LSODA",
+                                jac=lambda t, s: jacobian(s), events=section, rtol=rtol, atol=atol)
+            if located.status < 0:
+                raise IntegrationError(f"time integration failed at parameters {p}: {located.message}")
+            # A start on the section is not a crossing.
+            found.extend(y for t, y in zip(located.t_events[0], located.y_events[0]) if clock + t > 0)
+        x, clock, span = states[-1], clock + span, 2 * span
+    found = found[:crossings]
+    return found, (found[-1] if len(found) >= crossings else x)

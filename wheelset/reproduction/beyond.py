@@ -211,6 +211,8 @@ class Reached:
     """speed → the indices (into ``references[speed]``) of the cycles some settled step there is."""
     missing: list
     """The speeds of settled steps that no stable cycle of the continuation explains."""
+    values: dict
+    """speed → the sorted section values (mm) of each stable cycle found there, in the order of ``references``."""
 
     def curves_at(self, speed) -> set:
         """The names of the curves whose cycles the settled steps at ``speed`` reached."""
@@ -234,7 +236,8 @@ def reached(model, speeds, diagram, curves: dict, settled) -> Reached:
     for v, (j, _), ok in zip(speeds, found, settled):
         if ok and j is not None:
             hits.setdefault(v, set()).add(j)
-    return Reached({v: [name for name, _ in r] for v, r in named.items()}, hits, missing)
+    return Reached({v: [name for name, _ in r] for v, r in named.items()}, hits, missing,
+                   {v: [x for _, x in r] for v, r in named.items()})
 
 
 @lru_cache(maxsize=None)
