@@ -181,6 +181,10 @@ class CompiledField:
             self._scatter[order] = (len(keys), positions)
 
     def _call(self, name: str, *args):
+        """A compiled function called with ``args`` (see ``_call_method``)."""
+        return self._call_method(name, "__call__", *args)
+
+    def _call_method(self, name: str, method: str, *args):
         """Call a compiled function; numba's own cache files (loaded at the first call) are checked here.
 
         Numba pickles its compiled code into ``__pycache__`` beside the
@@ -190,7 +194,7 @@ class CompiledField:
         afresh, once.
         """
         try:
-            return getattr(self.module, name)(*args)
+            return getattr(getattr(self.module, name), method)(*args)
         except Exception as error:
             if not cache.raised_by_numba_cache(error):
                 raise
@@ -200,7 +204,7 @@ class CompiledField:
         with cache.locked(self._directory):
             cache.clear_compiled(self._directory)
             self.module = cache.import_entry(self._directory, self._key)
-        return getattr(self.module, name)(*args)
+        return getattr(getattr(self.module, name), method)(*args)
 
     @staticmethod
     def _vector(x, size: int, what: str) -> np.ndarray:
@@ -211,8 +215,12 @@ class CompiledField:
 
     def evaluators(self, p):
         """``(rhs(x), jacobian(x))`` at fixed ``p``, calling the compiled functions with no checks per call."""
+        import numba
+
         p = np.ascontiguousarray(self._vector(p, self.npar, "p"))
-        self._call("f", np.zeros(self.dim), p, np.empty(self.dim))        # loads (or repairs) numba's cache once
+        vector = numba.types.float64[::1]
+        for name in ("f", "jac"):              # load (or repair) numba's cache once, without evaluating anything
+            self._call_method(name, "compile", (vector, vector, vector))
         f, jac, n = self.module.f, self.module.jac, self.dim
 
         def rhs(x):
@@ -224,7 +232,6 @@ class CompiledField:
             out = np.empty(n * n)
             jac(x, p, out)
             return out.reshape(n, n)
-        self._call("jac", np.zeros(self.dim), p, np.empty(self.dim * self.dim))
         return rhs, jacobian
 
     def rhs(self, x, p) -> np.ndarray:
