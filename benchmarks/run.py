@@ -1,13 +1,17 @@
 """Time the main computations beside AUTO-07p's, like with like, and beside MATCONT's reported times.
 
-Not a test: run ``python benchmarks/run.py`` (add ``--quick`` to skip AUTO-07p's two-parameter loci).  It
-writes ``benchmarks/results.json``, which the book's *Performance* page shows with the machine it ran on.
+Not a test: run ``python benchmarks/run.py`` (``--quick`` skips AUTO-07p's two-parameter loci; ``--build`` also
+times ``jupyter-book build`` with empty and with filled caches; ``--readme`` also runs the README's two commands
+on a fresh clone: each takes many minutes, and without the flag its last record is carried over).  It writes
+``benchmarks/results.json``, which the book's *Performance* page shows with the machine it ran on.
 
 Our three times, defined once:
 
-* **first run**: a fresh process with an empty disk cache: the symbolic model, code generation, numba
-  compilation and the computation;
-* **cold**: a fresh process with the disk cache of a previous run;
+* **first run**: a fresh process on a machine that has compiled nothing (empty ``WHEELSET_CACHE_DIR``,
+  ``NUMBA_CACHE_DIR``, ``XDG_CACHE_HOME``): the import, the symbolic model, numba compiling the integrator
+  (once per machine), sympy deriving the parts of the field's code that are asked for and LLVM compiling them,
+  and the computation, each apart (``codegen.TIMINGS``, by part); then a second model in the same process;
+* **cold**: a fresh process with the caches of a previous run;
 * **warm**: the same computation a second time in one process.
 
 AUTO-07p's, apart: its **whole call** (``bifpy``'s tracing of the equations, gfortran compiling them, the
@@ -17,6 +21,7 @@ AUTO's whole call with our cold time (both pay for starting), and our first run 
 
 The computations:
 
+* **the first run** proper: import → Hopf point → the §5.1 branch with its five special points;
 * **the same span**: the cycles from the Hopf point over 100–170 km/h without the 8 mm stop, the problem
   both codes solve the same way (ours without normal-form coefficients, which AUTO does not compute); the
   special points of both are compared with each other and with a fine reference (AUTO-07p at NTST = 240);
@@ -82,33 +87,67 @@ def special_of(branch) -> list:
     return [(s.kind.label, s.speed_kmh, s.period) for s in branch.special]
 
 
-def branch_task() -> dict:
-    """The span and the §5.1 branch, timed from the import of the library, phase by phase."""
-    import numpy as np
-
+def _stamps():
+    """A list of (phase, time) and a function that appends the next phase's end to it."""
     stamps = [("start", time.perf_counter())]
-    from wheelset.reproduction import paper_branch, paper_model
+    return stamps, lambda name: stamps.append((name, time.perf_counter()))
 
-    stamps.append(("import", time.perf_counter()))
+
+def _phases(stamps) -> dict:
+    return {name: stamps[k + 1][1] - stamps[k][1] for k, (name, _) in enumerate(stamps[1:])}
+
+
+def by_kind(timings: dict) -> dict:
+    """``codegen.TIMINGS`` summed by kind of work: numba compiling (or loading) the integrator, sympy deriving a
+    field's parts, LLVM compiling them."""
+    kinds = {"numba: the integrator (once per machine)": "numba:", "sympy: the field's derivatives": "sympy:",
+             "LLVM: compiling the field's code": "llvm:"}
+    return {name: sum(v for k, v in timings.items() if k.startswith(prefix)) for name, prefix in kinds.items()}
+
+
+def branch_task() -> dict:
+    """Import → the model → its Hopf point → the §5.1 branch with its five special points, phase by phase, with
+    the compile work by part; then a second model (type B 0.35 with F_T) in the same process."""
+    stamps, stamp = _stamps()
+    from wheelset.continuation import continue_cycles
+    from wheelset.numerics import codegen
+    from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, paper_model
+    from wheelset.reproduction.beyond import EVEN_SPAN_KMH, even_model
+
+    stamp("import")
     model = paper_model("B27")
     model.field
-    stamps.append(("model: equations of motion (sympy)", time.perf_counter()))
-    compiled = model.field.compiled
-    stamps.append(("derivatives and generated code (sympy), or the cache entry read", time.perf_counter()))
-    # Numba compiles (or loads from its cache) each function at its first call: make every first call here.
-    x, p = np.full(4, 1e-4), model.parameter_vector(speed=30.0)
-    compiled.rhs(x, p), compiled.jacobian(x, p), compiled.parameter_jacobian(x, p)
-    compiled.jacobian_parameter_derivative(x, p), compiled.second_form(x, p, x, x)
-    [compiled.derivative(x, p, order) for order in (2, 3)]
-    model.flow.run(x, 0.05, p, monodromy=True)
-    stamps.append(("numba: compiled, or loaded from its cache", time.perf_counter()))
-    span = span_branch(model, model.hopf())
-    stamps.append(("Hopf point and the span 100–170 km/h", time.perf_counter()))
-    phases = {name: stamps[k + 1][1] - stamps[k][1] for k, (name, _) in enumerate(stamps[1:])}
+    stamp("model: equations of motion (sympy)")
+    hopf = model.hopf()
+    stamp("Hopf point")
+    branch = continue_cycles(model, hopf, speed_kmh=SECTION51_SPEEDS_KMH, max_amplitude=SECTION51_MAX_AMPLITUDE,
+                             progress=False)
+    stamp("§5.1 branch")
+    first = dict(codegen.TIMINGS)
+    codegen.TIMINGS.clear()
     clock = time.perf_counter()
-    paper_branch()
-    return {"seconds": stamps[-1][1] - stamps[0][1], "phases": phases, "special": special_of(span),
-            "section51 after it": time.perf_counter() - clock}
+    second = even_model()
+    continue_cycles(second, second.hopf(), speed_kmh=EVEN_SPAN_KMH, progress=False)
+    phases = _phases(stamps)
+    work = by_kind(first)
+    computed = phases["Hopf point"] + phases["§5.1 branch"] - sum(work.values())
+    return {"seconds": stamps[-1][1] - stamps[0][1], "phases": phases,
+            "breakdown": {"import": phases["import"], "model: equations of motion (sympy)":
+                          phases["model: equations of motion (sympy)"], **work,
+                          "the computation (Hopf point, branch, special points)": computed},
+            "by part": first, "special": special_of(branch),
+            "second model": {"seconds": time.perf_counter() - clock, "by part": dict(codegen.TIMINGS)}}
+
+
+def span_task() -> dict:
+    """Import → the model → its Hopf point → the span (``SPAN_KMH``, no stop, no coefficients): what AUTO-07p's
+    whole call does, for the comparison of whole calls."""
+    start = time.perf_counter()
+    from wheelset.reproduction import paper_model
+
+    model = paper_model("B27")
+    span = span_branch(model, model.hopf())
+    return {"seconds": time.perf_counter() - start, "special": special_of(span)}
 
 
 def curves_task() -> dict:
@@ -123,14 +162,19 @@ def curves_task() -> dict:
     return {"seconds": time.perf_counter() - start, "curves": time.perf_counter() - middle}
 
 
-TASKS = {"branch": branch_task, "curves": curves_task}
+TASKS = {"branch": branch_task, "span": span_task, "curves": curves_task}
+
+
+def empty_caches(directory: str) -> dict:
+    """The environment of a process on a machine that has compiled nothing: every cache in ``directory``."""
+    return dict(os.environ, WHEELSET_CACHE_DIR=os.path.join(directory, "wheelset"),
+                NUMBA_CACHE_DIR=os.path.join(directory, "numba"), XDG_CACHE_HOME=directory, WHEELSET_PROGRESS="0")
 
 
 def in_fresh_process(task: str, cache: str) -> dict:
-    env = dict(os.environ, WHEELSET_CACHE_DIR=cache, WHEELSET_PROGRESS="0")
     clock = time.perf_counter()
-    out = subprocess.run([sys.executable, __file__, "--child", task], env=env, capture_output=True, text=True,
-                         check=True)
+    out = subprocess.run([sys.executable, __file__, "--child", task], env=empty_caches(cache), capture_output=True,
+                         text=True, check=True)
     result = json.loads(out.stdout.strip().splitlines()[-1])
     result["process"] = time.perf_counter() - clock  # including the interpreter's start and imports
     return result
@@ -294,11 +338,66 @@ def user_points(locus) -> list:
     return sorted((f, v) for name, (v, f) in locus.special if name == "USER_SPECIFIED_VALUE")
 
 
+# --- where users feel it: the book's build and the README's commands ------------------------------------------
+
+REPO = HERE.parent
+
+
+def readme_commands() -> dict:
+    """The README's two set-up commands, by the bold label that introduces each (its next code block)."""
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    commands = {}
+    for label in ("Build the book", "Run all tests"):
+        after = text[text.index(f"**{label}**"):]
+        commands[label] = after.split("```", 2)[1].strip()
+    return commands
+
+
+def build_record() -> dict:
+    """The README's ``jupyter-book build`` alone, into a temporary folder, first with empty caches and then with the
+    caches that build filled, one after the other on this machine."""
+    build = readme_commands()["Build the book"].split("&& ")[-1].split()
+    record = {"command": " ".join(build)}
+    with tempfile.TemporaryDirectory() as cache:
+        for label in ("empty cache", "filled cache"):
+            with tempfile.TemporaryDirectory() as out:
+                clock = time.perf_counter()
+                subprocess.run(build[:-1] + ["--path-output", out, build[-1]], cwd=REPO, env=empty_caches(cache),
+                               check=True, capture_output=True)
+                record[label] = time.perf_counter() - clock
+    return record
+
+
+def readme_record() -> dict:
+    """The README's two commands, exactly as written, one after the other in a fresh clone (its own ``.venv``), on
+    a machine whose caches of compiled code are empty (pip's download cache is kept)."""
+    import shutil
+
+    record = {}
+    with tempfile.TemporaryDirectory() as directory:
+        clone = Path(directory) / "repo"
+        subprocess.run(["git", "clone", "-q", str(REPO), str(clone)], check=True)
+        env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV", "WHEELSET_CACHE_DIR", "NUMBA_CACHE_DIR")}
+        venv_bin = str(Path(sys.prefix) / "bin")
+        env["PATH"] = os.pathsep.join(p for p in env["PATH"].split(os.pathsep) if p != venv_bin)
+        env["PIP_CACHE_DIR"] = subprocess.run([sys.executable, "-m", "pip", "cache", "dir"], capture_output=True,
+                                              text=True).stdout.strip() or str(Path.home() / ".cache" / "pip")
+        env["XDG_CACHE_HOME"] = str(Path(directory) / "cache")
+        for label, command in readme_commands().items():
+            clock = time.perf_counter()
+            done = subprocess.run(["bash", "-c", command], cwd=clone, env=env, capture_output=True, text=True)
+            record[label] = {"seconds": time.perf_counter() - clock, "passed": done.returncode == 0,
+                             "last lines": done.stdout.strip().splitlines()[-3:]}
+        shutil.rmtree(clone, ignore_errors=True)
+    return record
+
+
 # --- the record ---------------------------------------------------------------------------------------------------
 
-def measure(quick: bool = False) -> dict:
+def measure(quick: bool = False, build: bool = False, readme: bool = False) -> dict:
     from wheelset.reproduction import paper_model
 
+    previous = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     results = {"machine": machine(), "date": time.strftime("%Y-%m-%d"), "matcont": MATCONT_SECONDS,
                "span_kmh": SPAN_KMH, "user_f11_mn": USER_F11_MN}
     results["first run"], results["cold"] = {}, {}
@@ -309,37 +408,56 @@ def measure(quick: bool = False) -> dict:
     model = paper_model("B27")
     results["warm"], span, results["profile"], results["steps"] = warm_record(model, model.hopf())
     results["auto07p"] = auto07p_record(model, span, quick)
+    # The book's build and the README's commands take many minutes: measured when asked, else carried over with
+    # the date they were measured on.
+    for name, asked, record in (("build", build, build_record), ("readme", readme, readme_record)):
+        results[name] = dict(record(), date=results["date"]) if asked else previous.get(name)
     return results
 
 
 def report(results: dict) -> None:
     print(f"machine: {results['machine']} ({results['date']})")
-    first, cold, warm = results["first run"]["branch"], results["cold"]["branch"], results["warm"]
+    first, cold, warm = results["first run"], results["cold"], results["warm"]
     auto = results.get("auto07p") or {}
-    print(f"span {SPAN_KMH} km/h: first run {first['seconds']:.2f} s, cold {cold['seconds']:.2f} s, "
+    branch = first["branch"]
+    print(f"first run (import → Hopf → §5.1 branch): {branch['seconds']:.2f} s, cold {cold['branch']['seconds']:.2f} s "
+          f"({branch['seconds'] / cold['branch']['seconds']:.2f} ×); a second model in that process "
+          f"{branch['second model']['seconds']:.2f} s")
+    for name, seconds in branch["breakdown"].items():
+        print(f"  {name}: {seconds:.2f} s")
+    print(f"span {SPAN_KMH} km/h: first run {first['span']['seconds']:.2f} s, cold {cold['span']['seconds']:.2f} s, "
           f"warm {warm['span']['seconds']:.2f} s")
     if auto:
         a = auto["span"]
         print(f"  AUTO-07p: whole call {a['whole call']:.2f} s (start-up {a['start-up']:.2f} s, continuation "
               f"{a['continuation']:.2f} s); warm/continuation {warm['span']['seconds'] / a['continuation']:.2f}, "
-              f"cold/whole {cold['seconds'] / a['whole call']:.2f}, first run/whole {first['seconds'] / a['whole call']:.2f}")
+              f"cold/whole {cold['span']['seconds'] / a['whole call']:.2f}")
     print(f"§5.1 branch: warm {warm['branch']:.2f} s; legs {warm['legs']}")
     for name in ("fold curve", "flip curve"):
         ours, theirs = warm[name], auto.get(name)
         print(f"{name}: ours {ours['whole curve']:.2f} s ({ours['points']} points), leg {ours['leg']:.2f} s"
               + (f"; AUTO-07p whole {theirs['whole call']:.2f} s, continuation {theirs['continuation']:.2f} s "
                  f"({theirs['points']} points)" if theirs else ""))
+    if results.get("build"):
+        b = results["build"]
+        print(f"jupyter-book build ({b['date']}): empty cache {b['empty cache']:.0f} s, filled {b['filled cache']:.0f} s "
+              f"({b['empty cache'] / b['filled cache']:.2f} ×)")
+    for label, run in (results.get("readme") or {}).items():
+        if isinstance(run, dict):
+            print(f"README, {label}: {run['seconds'] / 60:.1f} min, {'passed' if run['passed'] else 'FAILED'}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip AUTO-07p's two-parameter loci")
+    parser.add_argument("--build", action="store_true", help="also time jupyter-book build, empty and filled caches")
+    parser.add_argument("--readme", action="store_true", help="also run the README's two commands on a fresh clone")
     parser.add_argument("--child", choices=sorted(TASKS), help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
         print(json.dumps(TASKS[args.child]()))
         return
-    results = measure(args.quick)
+    results = measure(args.quick, args.build, args.readme)
     report(results)
     RESULTS.write_text(json.dumps(results, indent=1, ensure_ascii=False) + "\n")
     print(f"written to {RESULTS.relative_to(HERE.parent)}")

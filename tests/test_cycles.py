@@ -59,7 +59,7 @@ def test_exact_fold_of_cycles(fold_system):
     assert not stable[1] and stable[-1], "unstable (subcritical) before the fold, stable after"
     # At a fold, 1 is a double multiplier with a Jordan block: rounding splits it by its square root.
     assert np.sort(np.abs(lpc.multipliers - 1))[1] < 1e-6
-    assert branch.status is Status.LEFT_DOMAIN and branch.success and "left the domain" in branch.message
+    assert branch.status is Status.LEFT_DOMAIN and branch.success and "reached the domain's edge at parameter 0.3" == branch.message
     assert branch.of_kind(Kind.LPC) == [lpc] and branch.of_kind(Kind.PD) == []
     # The fold sits between points index − 1 and index; the pieces on either side are the two branches.
     assert branch.points[lpc.index - 1].parameter > -1.0 and branch.points[lpc.index].parameter > -1.0
@@ -276,6 +276,25 @@ def test_a_failed_location_reports_its_bracket(fold_system, monkeypatch):
     assert branch.status is Status.LEFT_DOMAIN
 
 
+def test_a_trial_the_corrector_carries_out_of_the_step_is_refused(fold_system, monkeypatch):
+    """Near a singular point Newton can converge onto a distant part of the curve; such a trial must not become an
+    end of the bracket (it once put a branch point 0.5 km/h from where it lies)."""
+    from wheelset.numerics import locate
+
+    field, flow, _ = fold_system
+    hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
+    genuine = locate.correct
+
+    def jumping(problem, predicted, *args, **kwargs):
+        u, evaluation, iterations = genuine(problem, predicted, *args, **kwargs)
+        return u + 10.0 / np.sqrt(problem.weights), evaluation, iterations
+
+    monkeypatch.setattr(locate, "correct", jumping)
+    (lpc,) = hopf_branch(flow, hopf, (-1.5, 0.3)).special
+    assert not lpc.converged and "left the bracket" in lpc.message
+    assert -1.0 <= min(lpc.bracket) and max(lpc.bracket) < -0.9
+
+
 @pytest.fixture(scope="module")
 def wheelset_branch(model_extended):
     hopf = model_extended.hopf()
@@ -315,7 +334,9 @@ def test_wheelset_branch_starts_at_the_hopf_point_and_folds(wheelset_branch):
     lpc = branch.special[0]
     assert lpc.multipliers[np.argsort(np.abs(lpc.multipliers - 1))[1]] == pytest.approx(1.0, abs=1e-4)
     assert branch.points[1].stable and not branch.points[-1].stable
-    assert lpc.bracket_kmh[0] <= lpc.speed_kmh <= lpc.bracket_kmh[1]
+    # In its bracket, to the location's accuracy (a bracket's end may lie on the fold to rounding).
+    slack = 1e-9 * lpc.speed_kmh
+    assert lpc.bracket_kmh[0] - slack <= lpc.speed_kmh <= lpc.bracket_kmh[1] + slack
 
 
 def test_wheelset_cycle_at_a_given_speed(wheelset_branch):

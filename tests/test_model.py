@@ -293,7 +293,7 @@ def test_messages_quote_km_per_hour(model_b):
     from wheelset.continuation import continue_cycles
 
     branch = continue_cycles(model_b, model_b.hopf(), speed_kmh=(80.0, 95.0), progress=False)
-    assert branch.message.startswith("left the domain at v = 95.") and branch.message.endswith("km/h")
+    assert branch.message.startswith("reached the domain's edge at v = 95.") and branch.message.endswith("km/h")
 
 
 def test_simulation_stops_at_a_displacement_bound(model_b):

@@ -5,7 +5,6 @@ The executed notebooks are the build's own (``conftest.built_book``), so this mo
 after the parallel suite; ``book/*.md`` pages quote the registry, the constants and the notebooks' outputs.
 """
 import json
-import re
 from pathlib import Path
 
 import pytest

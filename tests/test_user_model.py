@@ -55,13 +55,12 @@ def route():
     field = SymbolicVectorField([-y - z, x + a * y, b + z * (x - c)], (x, y, z), (a, b, c))
     flow = Flow(field)
     start = follow_equilibrium(field, inner_equilibrium(0.05) + 1e-3, [0.05, B, C])
-    hopf = locate_hopf(field, start, [0.05, B, C], 0, (0.05, 0.2))
-    # Re c1 is small here (−0.0055): a first cycle of 0.05 keeps the radial multiplier 1 − O(1e-4) from 1.
-    problem = PeriodicOrbitProblem.for_hopf(Shooting(flow, 2), hopf, initial_amplitude=0.05)
+    hopf = locate_hopf(field, start, [0.05, B, C], "a", (0.05, 0.2))
+    problem = PeriodicOrbitProblem.for_hopf(Shooting(flow, 2), hopf)
     branch = from_hopf(problem, hopf, ContinuationSettings(bounds=((0.05, 0.45),)))
     (pd,) = branch.of_kind(Kind.PD)
-    events = tuple(ParameterValue(1, value) for value in CROSSINGS)
-    curve = track(FlipCurveProblem, flow, pd.orbit, (0, 2), ((0.05, 0.6), (3.0, 6.0)), events=events)
+    events = tuple(ParameterValue("c", value) for value in CROSSINGS)
+    curve = track(FlipCurveProblem, flow, pd.orbit, ("a", "c"), ((0.05, 0.6), (3.0, 6.0)), events=events)
     return field, flow, hopf, branch, pd, curve
 
 
@@ -85,7 +84,11 @@ def test_cycles_to_the_flip_and_the_flip_curve(route):
     peaks = xs[1:-1][(xs[1:-1] > xs[:-2]) & (xs[1:-1] > xs[2:])]
     assert np.ptp(peaks) > 0.05 and np.ptp(peaks[::2]) < 1e-3
     assert curve.status is Status.LEFT_DOMAIN and [s.kind for s in curve.special] == [Kind.UZ, Kind.UZ]
-    assert all(abs(np.min(np.abs(p.multipliers + 1))) < 1e-6 for p in curve.points[::5])
+    # Each point's monodromy integrated afresh from its orbit has a multiplier −1 (the reported multipliers are
+    # the corrector's last evaluation's, accurate to about 1e3 tolerances: not what this checks).
+    for point in curve.points[::5]:
+        fresh = flow.run(point.orbit.state, point.period, point.orbit.parameters, monodromy=True).monodromy
+        assert np.min(np.abs(np.linalg.eigvals(fresh) + 1)) < 1e-6
 
 
 def test_auto07p_finds_the_same_flip_and_flip_curve(route):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, Scales, Shooting, StartError,
-                               continuation, cycles, examples, from_orbits)
+                               continuation, cycles, examples, from_orbits, switching)
 
 SCALES = Scales(1.0, 2 * np.pi, 0.3)
 
@@ -19,7 +19,7 @@ def symmetric_branch(z2, bounds=(-0.3, 0.3)):
 
 
 def asymmetric_branch(flow, sbp, sign):
-    problem, first, second = cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, sign * 0.05)
+    problem, first, second = switching.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, sign * 0.05)
     return continuation(problem, first, second, ContinuationSettings(bounds=((-0.3, 0.3),)))
 
 
@@ -70,14 +70,14 @@ def test_a_switch_that_comes_back_to_the_symmetric_branch_is_refused(pitchfork, 
     """The check that the switch left the symmetric cycles: the landed cycle's |S x(T/2) − x(0)| grows like
     the step on the asymmetric branch; raise the floor above that and every step is refused, with the reason."""
     _, flow, _, sbp = pitchfork
-    problem, first, second = cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
+    problem, first, second = switching.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
     landed = problem.orbit(second)
     half = flow.run(landed.state, landed.period / 2, landed.parameters).x
     gap = np.abs(sbp.orbit.symmetry @ half - landed.state).max()
-    assert gap > 10 * cycles.ASYMMETRY_FLOOR * 0.05, "the accepted cycle is clearly asymmetric"
-    monkeypatch.setattr(cycles, "ASYMMETRY_FLOOR", 1e6)
+    assert gap > 10 * switching.ASYMMETRY_FLOOR * 0.05, "the accepted cycle is clearly asymmetric"
+    monkeypatch.setattr(switching, "ASYMMETRY_FLOOR", 1e6)
     with pytest.raises(StartError, match="came back to the symmetric branch"):
-        cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
+        switching.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
 
 
 def test_a_first_step_that_runs_off_to_another_branch_is_refused(pitchfork, monkeypatch):
@@ -86,7 +86,7 @@ def test_a_first_step_that_runs_off_to_another_branch_is_refused(pitchfork, monk
     _, flow, _, sbp = pitchfork
     monkeypatch.setattr(cycles, "JUMP_LIMIT", 0.5)
     with pytest.raises(StartError, match="steps away from the start"):
-        cycles.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
+        switching.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, 0.05)
 
 
 def test_the_asymmetric_cycles_follow_the_quadrature_along_the_branch(pitchfork):

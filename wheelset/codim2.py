@@ -119,12 +119,12 @@ CONVERSIONS = {"speed_kmh": kmh_to_ms, "f11_mn": mn_to_n, "radius_difference_mm"
 """From the unit a keyword says to the field's SI value (a shape parameter is dimensionless)."""
 
 
-def _user_points(user_points: dict, keywords) -> tuple:
+def _user_points(user_points: dict, keywords, indices) -> tuple:
     """``events.ParameterValue`` for each value of ``user_points = {keyword: values}`` (in the keyword's unit)."""
     unknown = set(user_points) - set(keywords)
     if unknown:
         raise TypeError(f"user_points names {sorted(unknown)}, which is not free on this curve (free: {keywords})")
-    return tuple(ParameterValue(keywords.index(k), CONVERSIONS.get(k, float)(v))
+    return tuple(ParameterValue(int(indices[keywords.index(k)]), CONVERSIONS.get(k, float)(v))
                  for k, values in user_points.items() for v in np.atleast_1d(values))
 
 
@@ -151,7 +151,7 @@ def track(model: WheelsetModel, special_point: SpecialCycle, *, settings: Contin
     bar = progress_bar(progress, settings.max_points, label, f"{special_point.kind} curve")
     curve = track_curve(CURVES[special_point.kind], model.flow, special_point.orbit, indices, bounds,
                         settings=settings, segments=segments, callback=callback, progress=bar, label=label,
-                        events=_user_points(user_points or {}, keywords))
+                        events=_user_points(user_points or {}, keywords, indices))
     curve.points = [recast(p, CurvePoint) for p in curve.points]
     curve.special = [replace(recast(s, SpecialPoint), keywords=keywords) for s in curve.special]
     return curve

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from . import environment
 from .model import SPEED, HopfPoint, SpeedAndCreep, WheelsetModel
-from .numerics import cycles
+from .numerics import cycles, switching
 from .numerics.checks import positive, whole
 from .numerics.kinds import Kind
 from .numerics.palc import continuation
@@ -28,6 +28,10 @@ from .numerics.results import Branch, CyclePoint, SpecialCycle as GenericSpecial
 from .numerics.settings import ContinuationSettings
 from .numerics.shooting import Shooting
 from .units import keywords_only, m_to_mm, ms_to_kmh, speed_from, speed_range
+
+FIRST_AMPLITUDE_M = 1e-5
+"""The lateral displacement of the first cycle from a Hopf point, 0.01 mm: the wheelset's equilibrium is the
+centred run (the origin), so the generic default (relative to the equilibrium's size) would say 1 mm."""
 
 __all__ = ["Cycle", "SpecialCycle", "continue_cycles", "cycle_at", "period_doubling_cascade",
            "switch_at_period_doubling", "switch_at_symmetry_breaking"]
@@ -112,7 +116,8 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, *, speed_kmh, s
     symmetry = odd if symmetric is None or symmetric else None
     settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
     problem = cycles.PeriodicOrbitProblem.for_hopf(Shooting(model.flow, segments, symmetry=symmetry), hopf_point,
-                                                   coefficients=coefficients, label=describe_speed)
+                                                   initial_amplitude=FIRST_AMPLITUDE_M, coefficients=coefficients,
+                                                   label=describe_speed)
     branch = cycles.from_hopf(problem, hopf_point, settings, stop=amplitude_stop(max_amplitude), callback=callback,
                               progress=progress_bar(progress, settings.max_points, describe_speed, "cycles"))
     return wheelset_branch(branch)
@@ -139,7 +144,7 @@ def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, *, speed_k
         raise ValueError(f"switching to period 2 needs a PD point, got {pd.kind}")
     lo, hi = speed_range(speed_kmh)
     settings = (settings or ContinuationSettings(max_points=100)).replace(bounds=((lo, hi),))
-    problem, first, second = cycles.switch_at_flip(model.flow, pd, SPEED, _scales(pd), amplitude,
+    problem, first, second = switching.switch_at_flip(model.flow, pd, SPEED, _scales(pd), amplitude,
                                                    coefficients=coefficients, label=describe_speed)
     branch = continuation(problem, first, second, settings,
                           progress=progress_bar(progress, settings.max_points, describe_speed, "period 2"))
@@ -207,7 +212,7 @@ def switch_at_symmetry_breaking(model: WheelsetModel, sbp: SpecialCycle, *, spee
         raise ValueError(f"switching onto the asymmetric cycles needs an SBP point, got {sbp.kind}")
     lo, hi = speed_range(speed_kmh)
     settings = (settings or ContinuationSettings()).replace(bounds=((lo, hi),))
-    problem, first, second = cycles.switch_at_symmetry_breaking(model.flow, sbp, SPEED, _scales(sbp), amplitude,
+    problem, first, second = switching.switch_at_symmetry_breaking(model.flow, sbp, SPEED, _scales(sbp), amplitude,
                                                                 segments=segments, coefficients=coefficients,
                                                                 label=describe_speed)
     branch = continuation(problem, first, second, settings, stop=amplitude_stop(max_amplitude),

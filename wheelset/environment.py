@@ -4,7 +4,8 @@
   ``$XDG_CACHE_HOME/wheelset``, or ``~/.cache/wheelset``.  It must be a directory only you can write to.
 * ``WHEELSET_PROGRESS``: ``0``, ``false``, ``no`` or ``off`` switches every progress bar off.
 
-``apply()`` runs when this module is imported, which the package does first.
+``apply()`` runs when this module is imported, which the package does first: it tells the generic cache where to
+look, and the environment is read when a field is first compiled, not before.
 """
 from __future__ import annotations
 
@@ -32,8 +33,8 @@ def progress_enabled() -> bool:
 
 
 def apply() -> None:
-    """Configure the generic layer from the environment."""
-    cache.set_directory(cache_directory())
+    """Configure the generic layer from the environment (read when first needed)."""
+    cache.set_resolver(cache_directory)
 
 
 apply()

@@ -8,8 +8,8 @@ The public names, by layer (each module's docstring says the equation or method 
   (``settings``), the contract of a problem (``ContinuationProblem``, ``Evaluation``, ``State``:
   ``problem``) and of an event (``Event``: ``events``), their results (``Branch``, ``Status``, ...:
   ``results``) and the kinds of special point (``Kind``);
-* branches of cycles: ``PeriodicOrbitProblem``, ``Scales``, ``from_hopf``, ``from_orbits``, ``cycle_at``,
-  branch switching (``cycles``);
+* branches of cycles: ``PeriodicOrbitProblem``, ``Scales``, ``from_hopf``, ``from_orbits``, ``cycle_at``
+  (``cycles``), branch switching at flips and pitchforks (``switching``);
 * curves of bifurcations of cycles: ``FoldCurveProblem``, ``FlipCurveProblem`` (``curves``),
   ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``);
 * equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
@@ -24,8 +24,8 @@ The public names, by layer (each module's docstring says the equation or method 
 * errors: ``NumericsError`` and its subclasses (``errors``).
 """
 from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
-from .cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, from_orbits, switch_at_flip, \
-    switch_at_symmetry_breaking
+from .cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, from_orbits
+from .switching import switch_at_flip, switch_at_symmetry_breaking
 from .errors import (ConvergenceError, CorrectorFailure, IntegrationError, NormalFormError, NotSimpleHopfError,
                      NumericsError, ShootingError, StartError, UnsafeCacheError)
 from .events import Event, ParameterValue

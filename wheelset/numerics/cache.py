@@ -1,14 +1,16 @@
 """The disk cache of generated code: where it lives, who may write it, and how entries are written and read.
 
-The cache holds Python source that gets imported and numba's compiled
-machine code beside it, so it must belong to the user and be writable by no
-one else (``UnsafeCacheError`` otherwise).  An entry is a directory named by
-its key, holding ``field.py`` and ``field.json`` (the key and the SHA-256 of
-the source); it is written atomically under a lock, so that parallel
-processes generate it once, and it is regenerated when stale or corrupt,
-never imported.  numba pickles its compiled code into ``__pycache__`` beside
-the source; a damaged file there is detected when it is loaded
-(``raised_by_numba_cache``) and that part is rebuilt.
+The cache holds code that gets compiled and run (a field's LLVM IR, the
+integrator's Python source with numba's compiled machine code beside it), so
+it must belong to the user and be writable by no one else
+(``UnsafeCacheError`` otherwise).  An entry is a directory named by its key,
+under ``fields/`` or ``integrator/``, holding files ``<name><suffix>`` (a
+field's parts, ``core.ll``, ``d2.ll``, …; ``integrator.py``), each with its
+metadata ``<name>.json`` (the key and the file's SHA-256).  Each is written
+atomically under a lock, so that parallel processes generate it once, and it
+is regenerated when stale or corrupt, never used (``read``).  numba pickles
+its compiled code into ``__pycache__`` beside the source; a damaged file
+there is detected when it is loaded (``raised_by_numba_cache``) and rebuilt.
 
 The directory is set by the caller (``set_directory``): the generic layer
 reads no environment variables.  Until then it is ``DEFAULT``.
@@ -27,12 +29,13 @@ from pathlib import Path
 
 from .errors import UnsafeCacheError
 
-__all__ = ["DEFAULT", "directory", "set_directory"]
+__all__ = ["DEFAULT", "directory", "set_directory", "set_resolver"]
 
 DEFAULT = Path.home() / ".cache" / "wheelset"
 """The cache directory when none has been set."""
 
 _configured: Path | None = None
+_resolver = None
 
 
 def set_directory(path) -> None:
@@ -41,9 +44,16 @@ def set_directory(path) -> None:
     _configured = Path(path).expanduser()
 
 
+def set_resolver(resolve) -> None:
+    """Ask ``resolve()`` for the directory when it is first needed, unless one is set (``set_directory``): how
+    an application supplies its own default without doing anything at import."""
+    global _resolver
+    _resolver = resolve
+
+
 def directory() -> Path:
     """The cache directory (created, private), checked to be writable by this user only."""
-    root = _configured or DEFAULT
+    root = _configured or (Path(_resolver()).expanduser() if _resolver is not None else DEFAULT)
     root.mkdir(parents=True, exist_ok=True, mode=0o700)
     check_private(root)
     return root
@@ -61,9 +71,9 @@ def check_private(path: Path) -> None:
                                f"`chmod go-w {path}` or choose a private cache directory")
 
 
-def entry(key: str) -> Path:
-    """The directory of the entry ``key`` (created, private)."""
-    path = directory() / "fields" / key[:24]
+def entry(key: str, kind: str = "fields") -> Path:
+    """The directory of the entry ``key`` among the ``kind`` of entries (created, private)."""
+    path = directory() / kind / key[:24]
     path.mkdir(parents=True, exist_ok=True, mode=0o700)
     check_private(path)
     return path
@@ -98,33 +108,35 @@ def write_atomically(path: Path, text: str) -> None:
         raise
 
 
-def is_valid(path: Path, key: str) -> bool:
-    """True if the entry's metadata names ``key`` and its source has the recorded SHA-256."""
+def read(path: Path, key: str, name: str, suffix: str) -> str | None:
+    """The text of the entry's file ``name + suffix`` if its metadata (``name.json``) names ``key`` and records the
+    text's SHA-256; ``None`` if it is missing, stale or corrupt (then it is to be written anew, never used)."""
     try:
-        meta = json.loads((path / "field.json").read_text(encoding="utf-8"))
-        source = (path / "field.py").read_bytes()
+        meta = json.loads((path / f"{name}.json").read_text(encoding="utf-8"))
+        data = (path / f"{name}{suffix}").read_bytes()
     except (OSError, ValueError):
-        return False
-    return meta.get("key") == key and meta.get("sha256") == hashlib.sha256(source).hexdigest()
+        return None
+    if meta.get("key") != key or meta.get("sha256") != hashlib.sha256(data).hexdigest():
+        return None
+    return data.decode("utf-8")
 
 
-def store(path: Path, key: str, source: str, **meta) -> None:
-    """Write an entry's source and metadata (under ``locked``)."""
-    write_atomically(path / "field.py", source)
-    record = {"key": key, "sha256": hashlib.sha256(source.encode("utf-8")).hexdigest(), **meta}
-    write_atomically(path / "field.json", json.dumps(record, indent=1))
+def store(path: Path, key: str, text: str, name: str, suffix: str, **meta) -> None:
+    """Write the entry's file ``name + suffix`` and its metadata ``name.json`` (under ``locked``)."""
+    write_atomically(path / f"{name}{suffix}", text)
+    record = {"key": key, "sha256": hashlib.sha256(text.encode("utf-8")).hexdigest(), **meta}
+    write_atomically(path / f"{name}.json", json.dumps(record, indent=1))
 
 
-def import_entry(path: Path, key: str):
-    """Import the entry's ``field.py`` as a module of its own."""
-    name = f"wheelset_field_{key[:24]}"
-    spec = importlib.util.spec_from_file_location(name, path / "field.py")
+def import_entry(path: Path, name: str, module_name: str):
+    """Import the entry's module ``name.py`` under the name ``module_name``."""
+    spec = importlib.util.spec_from_file_location(module_name, path / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
+    sys.modules[module_name] = module
     try:
         spec.loader.exec_module(module)
     except BaseException:
-        sys.modules.pop(name, None)
+        sys.modules.pop(module_name, None)
         raise
     return module
 

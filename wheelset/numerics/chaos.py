@@ -14,7 +14,7 @@
    integrated by scipy's LSODA (``lyapunov.separation_exponent``) agrees with Benettin's in the same way;
 4. **not a long period**: at least ``MIN_CROSSINGS`` successive values s_i on a Poincaré section, and no period
    k up to half their number that they repeat with: for every such k some return differs,
-   max_i |s_(i+k) − s_i| > ``RETURN_TOLERANCE`` times their size (the larger of their spread and their largest
+   ``max_i |s_(i+k) − s_i|`` > ``RETURN_TOLERANCE`` times their size (the larger of their spread and their largest
    magnitude), where a settled cycle of period k repeats to the integration's accuracy (eight values cannot tell
    period 16 from chaos; two hundred can);
 5. **bounded**: every run stays below ``bound`` in the tracked component;
@@ -93,7 +93,7 @@ class ChaosEvidence:
     @property
     def closest_return(self) -> tuple[int, float]:
         """The period k ≤ N/2 that the section values come nearest to repeating with, and how near:
-        max_i |s_(i+k) − s_i| over their size, max(spread, max |s|)."""
+        ``max_i |s_(i+k) − s_i|`` over their size, ``max(spread, max |s|)``."""
         s = self.section
         size = max(float(np.ptp(s)), float(np.abs(s).max())) or 1.0
         misfits = [np.abs(s[k:] - s[:-k]).max() / size for k in range(1, s.size // 2 + 1)]

@@ -1,48 +1,92 @@
-"""Compiled code for a symbolic vector field: numba functions generated once per field, kept in the disk cache.
+"""Compiled code for a symbolic vector field: its derivatives, part by part, as machine code kept in the disk cache.
 
-For a ``SymbolicVectorField`` this module writes a Python module with numba
-functions for ``f``, ``f_x``, selected columns of ``f_p``, ``D_p f_x``, the
-directional second derivative ``D²f[u, w]`` and the derivative tensors
-``D²f``, ``D³f``, and appends the integrator of ``integrator`` (from its
-marker on), which calls them directly.  Parameters stay run-time
-arguments, so one compilation serves every parameter set of a model.
+For a ``SymbolicVectorField`` this module differentiates the expressions (sympy) and writes each *part* of the
+field's code as LLVM IR (``llvm_ir``) when the part is first asked for, which LLVM compiles in this process
+(``native``):
 
-The module is keyed by a hash of the expressions, of the generator and the
-integrator's source, and of numba's, numpy's and Python's versions; it is
-compiled with ``cache=True``, so a second process that builds the same field
-pays neither the symbolic work nor the compilation (``cache``).
+    ``core``       f, f_x and the two together (what every integration and Newton step needs)
+    ``d2``         the directional second derivative D²f[u, w] (the second variation of the flow)
+    ``fp<k>``      column k of f_p (a sensitivity to parameter k)
+    ``jp<k>``      column k of D_p f_x (n × n)
+    ``tensor<k>``  the distinct entries of the symmetric tensor Dᵏf (normal forms)
+
+so a continuation in one parameter differentiates f in that parameter alone, and a field whose normal forms are
+never asked for is never differentiated three times.  Parameters stay run-time arguments: one compilation serves
+every parameter set of a field.
+
+The integrator (``integrator``: Dormand–Prince 8(5,3) with the variational equations) is numba code of its own
+cache entry, compiled once per machine (``compile_integrator``), that calls a field's functions by their
+addresses.  A field's entry is keyed by its expressions, the generator and the tool versions (``field_key``): a
+second process that builds the same field reads the IR back and compiles it (tens of milliseconds) without the
+symbolic work.  ``TIMINGS`` records, as the work is done, the seconds of sympy's work on each part, LLVM's
+compilation of each part and numba's of the integrator: where a first run's time goes.
 """
 from __future__ import annotations
 
 import hashlib
 import platform
+import re
+import sys
+import time
 import warnings
+from collections import defaultdict
+from contextlib import contextmanager
 from importlib import resources
 
-import numpy as np
 import sympy as sp
-from sympy.printing.pycode import PythonCodePrinter
 
 from . import cache
-from .tensors import derivative_keys, scatter_indices, unique_derivatives
+from .llvm_ir import function_ir, module_ir
 
-GENERATOR_VERSION = "5"
-"""Bumped whenever the generated source changes shape; part of every cache key."""
-
-COMPILED_ORDERS = (2, 3)
-"""Derivative tensors evaluated by compiled code; higher orders are lambdified on demand (``field``)."""
+GENERATOR_VERSION = "7"
+"""Bumped whenever the generated code changes shape; part of every cache key."""
 
 MARKER = "# --- the integrator: codegen copies this module from here on ---"
+INTEGRATOR_MODULE = "wheelset_integrator"
+"""The name under which the compiled integrator is imported."""
+_INTEGRATOR_SOURCES = ("integrator.py", "dop853.py", "native.py")
+"""The modules whose code the compiled integrator contains (its key hashes them all)."""
+
+TIMINGS: dict[str, float] = defaultdict(float)
+"""Seconds spent, by ``"sympy: <part>"``, ``"llvm: <part>"`` and ``"numba: integrator"``, since the process started
+(or the dict was cleared)."""
+
+
+@contextmanager
+def timed(label: str):
+    """Add the seconds of the body to ``TIMINGS[label]``."""
+    start = time.perf_counter()
+    try:
+        yield
+    finally:
+        TIMINGS[label] += time.perf_counter() - start
+
+
+def _source(name: str) -> str:
+    return resources.files("wheelset.numerics").joinpath(name).read_text(encoding="utf-8")
 
 
 def integrator_source() -> str:
-    """The integrator's code, from ``integrator.py``'s marker on, with the imports it needs."""
-    text = resources.files("wheelset.numerics").joinpath("integrator.py").read_text(encoding="utf-8")
+    """The integrator's code: ``integrator.py`` without its docstring (which the cached copy does not need)."""
+    text = _source("integrator.py")
     head, marker, body = text.partition(MARKER)
     if not marker:
         raise RuntimeError(f"integrator.py lost its marker line {MARKER!r}")
-    imports = [line for line in head.splitlines() if line.startswith(("import ", "from "))]
-    return "\n".join(imports) + "\n\n" + body
+    return head[head.index('"""', 3) + 3:] + body
+
+
+def _versions() -> list[str]:
+    import llvmlite
+    import numba
+    import numpy as np
+
+    return [GENERATOR_VERSION, numba.__version__, llvmlite.__version__, np.__version__, platform.python_version(),
+            platform.machine()]
+
+
+def integrator_key() -> str:
+    """SHA-256 of the integrator's code (with what it imports) and the versions of the tools that compile it."""
+    return hashlib.sha256("\n".join(_versions() + [_source(name) for name in _INTEGRATOR_SOURCES]).encode()).hexdigest()
 
 
 def expressions_key(field) -> str:
@@ -52,228 +96,120 @@ def expressions_key(field) -> str:
 
 
 def field_key(field) -> str:
-    """SHA-256 of everything the generated code depends on: the field, the generator, the integrator and the
-    versions of the tools that compile it."""
-    import numba
-
-    parts = [GENERATOR_VERSION, integrator_source(), numba.__version__, np.__version__, platform.python_version(),
-             platform.machine(), expressions_key(field)]
+    """SHA-256 of everything a field's generated code depends on: the field, the generator, the tool versions."""
+    parts = _versions() + [_source("codegen.py"), _source("llvm_ir.py"), expressions_key(field)]
     return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
 
-class _Printer(PythonCodePrinter):
-    """Python code for numba: negative integer powers as divisions (``x**(-2)`` would call ``pow``)."""
-
-    def _print_Pow(self, expr, rational=False):
-        base, exponent = expr.as_base_exp()
-        if exponent.is_Integer and exponent < 0:
-            positive = sp.Pow(base, -exponent, evaluate=False) if exponent != -1 else base
-            return f"(1.0/({self._print(positive)}))"
-        return super()._print_Pow(expr, rational=rational)
-
-    def _print_Float(self, expr):
-        return repr(float(expr))
+PART = re.compile(r"(core|d2)|(fp|jp|tensor)(\d+)")
+"""The names of a field's parts (module docstring)."""
 
 
-def pycode(expr) -> str:
-    """Python source of a sympy expression, as numba compiles it."""
-    return _Printer({"fully_qualified_modules": True}).doprint(expr)
+def _directions(n: int):
+    """The symbols of the vectors ``u``, ``w`` of D²f[u, w] (dummies: they cannot clash with the field's own)."""
+    return [sp.Dummy(f"u{i}") for i in range(n)], [sp.Dummy(f"w{i}") for i in range(n)]
 
 
-def _function(name: str, args: str, n: int, npar: int, outputs) -> str:
-    """Source of an njit function writing the flat list ``outputs`` into ``out``."""
-    replacements, reduced = sp.cse(outputs, symbols=sp.numbered_symbols("_c"))
-    lines = ["", "@numba.njit(cache=True)", f"def {name}({args}, out):"]
-    lines += _unpack(args, n, npar)
-    lines += [f"    {sym} = {pycode(expr)}" for sym, expr in replacements]
-    lines += [f"    out[{k}] = {pycode(expr) if expr != 0 else '0.0'}" for k, expr in enumerate(reduced)]
-    return "\n".join(lines)
+def part_inputs(field, part: str):
+    """The arguments of one part's functions beyond ``out``: ``(name, symbols)`` for ``x``, ``p`` (and ``u``, ``w``
+    for ``d2``), as ``llvm_ir.function_ir`` takes them."""
+    inputs = [("x", field.state), ("p", field.parameters)]
+    if part == "d2":
+        us, ws = _directions(field.dim)
+        inputs += [("u", us), ("w", ws)]
+    return inputs
 
 
-def _unpack(args: str, n: int, npar: int) -> list[str]:
-    names = [a.strip() for a in args.split(",")]
-    lines = []
-    if "x" in names:
-        lines += [f"    x_{i} = x[{i}]" for i in range(n)]
-    if "p" in names:
-        lines += [f"    p_{i} = p[{i}]" for i in range(npar)]
-    for vector in ("u", "w"):
-        if vector in names:
-            lines += [f"    {vector}_{i} = {vector}[{i}]" for i in range(n)]
-    return lines
+def part_outputs(field, part: str, inputs) -> dict[str, list]:
+    """The functions of one part of ``field``'s code, by name, each as its list of output expressions in the
+    symbols of ``inputs`` (``part_inputs``)."""
+    match = PART.fullmatch(part)
+    if match is None:
+        raise ValueError(f"unknown part {part!r}; the parts are core, d2, fp<k>, jp<k>, tensor<k>")
+    F, ps, n = field.expressions, field.parameters, field.dim
+    if part == "core":
+        J = field.jacobian_expressions
+        return {"f": list(F), "jac": list(J), "fj": list(F) + list(J)}
+    if part == "d2":
+        (_, us), (_, ws) = inputs[2], inputs[3]
+        pairs = field.derivative_expressions(2)
+        return {"d2": [sum(d[i] * (us[j] * ws[k] + us[k] * ws[j] if j < k else us[j] * ws[j])
+                           for (j, k), d in pairs.items()) for i in range(n)]}
+    kind, k = match.group(2), int(match.group(3))
+    if kind == "tensor":
+        if k < 1:
+            raise ValueError(f"derivative order must be at least 1, got {k}")
+        return {"tensor": [d for row in field.derivative_expressions(k).values() for d in row]}
+    if not 0 <= k < len(ps):
+        raise ValueError(f"part {part!r}: the field has parameters 0..{len(ps) - 1}")
+    if kind == "fp":
+        return {"fp": [sp.diff(F[i], ps[k]) for i in range(n)]}
+    J = field.jacobian_expressions
+    return {"jp": [sp.diff(J[i, j], ps[k]) for i in range(n) for j in range(n)]}
 
 
-def _parameter_columns(F, xs, ps, n: int) -> str:
-    """``fp(x, p, ks, out)``: column ``ks[j]`` of f_p into ``out[i * len(ks) + j]``, one branch per parameter."""
-    lines = ["", "@numba.njit(cache=True)", "def fp(x, p, ks, out):"]
-    lines += _unpack("x, p", n, len(ps))
-    lines += ["    nk = ks.shape[0]", "    for i in range(out.shape[0]):", "        out[i] = 0.0",
-              "    for j in range(nk):", "        k = ks[j]"]
-    keyword = "if"
-    for k, symbol in enumerate(ps):
-        column = [sp.diff(F[i], symbol) for i in range(n)]
-        if all(c == 0 for c in column):
-            continue
-        replacements, reduced = sp.cse(column, symbols=sp.numbered_symbols(f"_c{k}_"))
-        lines.append(f"        {keyword} k == {k}:")
-        lines += [f"            {sym} = {pycode(expr)}" for sym, expr in replacements]
-        lines += [f"            out[{i} * nk + j] = {pycode(expr)}" for i, expr in enumerate(reduced) if expr != 0]
-        keyword = "elif"
-    return "\n".join(lines)
+def symbol_name(key: str, part: str, function: str) -> str:
+    """The name of a generated function in the process (unique across fields and parts)."""
+    return f"wheelset_{key[:16]}_{part}_{function}"
 
 
-def generate_source(field, key: str) -> str:
-    """The module source for ``field``: symbolic derivatives, common subexpressions, and the integrator."""
-    n, npar = field.dim, len(field.parameters)
-    xs = sp.symbols(f"x_0:{n}")
-    ps = sp.symbols(f"p_0:{npar}") if npar else ()
-    us = sp.symbols(f"u_0:{n}")
-    ws = sp.symbols(f"w_0:{n}")
-    subs = dict(zip(field.state, xs)) | dict(zip(field.parameters, ps))
-    F = field.expressions.subs(subs, simultaneous=True)
-    J = F.jacobian(xs)
-    D2 = [sum(sp.diff(J[i, j], xs[k]) * us[j] * ws[k] for j in range(n) for k in range(n)) for i in range(n)]
-    parts = [f'"""Generated by wheelset.numerics.codegen (version {GENERATOR_VERSION}); key {key}. Do not edit."""',
-             "import math", "", "import numba", "import numpy as np", "", f"N = {n}", f"NPAR = {npar}"]
-    parts.append(_function("f", "x, p", n, npar, list(F)))
-    parts.append(_function("jac", "x, p", n, npar, list(J)))
-    parts.append(_function("fj", "x, p", n, npar, list(F) + list(J)))
-    parts.append(_parameter_columns(F, xs, ps, n))
-    jp = [sp.diff(J[i, j], q) for i in range(n) for j in range(n) for q in ps]
-    parts.append(_function("jp", "x, p", n, npar, jp if jp else [sp.Integer(0)]))
-    parts.append(_function("d2", "x, p, u, w", n, npar, D2))
-    for order in COMPILED_ORDERS:
-        _, derivatives = unique_derivatives(F, xs, order)
-        parts.append(_function(f"tensor{order}", "x, p", n, npar, [d for row in derivatives for d in row]))
-    parts.append(integrator_source())
-    return "\n".join(parts) + "\n"
+def generate_ir(field, key: str, part: str) -> str:
+    """The LLVM module of one part of ``field``'s code."""
+    with timed(f"sympy: {part}"):
+        inputs = part_inputs(field, part)
+        outputs = part_outputs(field, part, inputs)
+        functions = [function_ir(symbol_name(key, part, name), inputs, exprs) for name, exprs in outputs.items()]
+        header = f"; Generated by wheelset.numerics.codegen (version {GENERATOR_VERSION}), part {part}; key {key}.\n"
+        return header + module_ir(functions)
 
 
-_LOADED: dict[str, "CompiledField"] = {}
+def load_part(field, directory, key: str, part: str) -> dict[str, int]:
+    """The addresses of one part's functions, by name: the part's IR read from the cache entry ``directory``
+    (generated and written first if missing, stale or corrupt) and compiled."""
+    from .native import compile_ir
+
+    with cache.locked(directory):
+        text = cache.read(directory, key, part, ".ll")
+        if text is None:
+            text = generate_ir(field, key, part)
+            cache.store(directory, key, text, part, ".ll", generator=GENERATOR_VERSION)
+    names = re.findall(r"^define void @(\S+)\(", text, flags=re.MULTILINE)
+    prefix = symbol_name(key, part, "")
+    with timed(f"llvm: {part}"):
+        addresses = compile_ir(text, names)
+    return {name[len(prefix):]: address for name, address in addresses.items()}
 
 
-def compile_field(field) -> "CompiledField":
-    """The compiled module of ``field``: from this process, from the disk cache, or generated now."""
-    key = field_key(field)
-    if key in _LOADED:
-        return _LOADED[key]
-    path = cache.entry(key)
-    with cache.locked(path):
-        if not cache.is_valid(path, key):
-            cache.store(path, key, generate_source(field, key), generator=GENERATOR_VERSION)
-        module = cache.import_entry(path, key)
-    compiled = CompiledField(module, field.dim, len(field.parameters), path, key)
-    _LOADED[key] = compiled
-    return compiled
-
-
-class CompiledField:
-    """Evaluations of one field by its generated module (array in, array out)."""
-
-    def __init__(self, module, dim: int, npar: int, directory, key: str):
-        self.module, self.dim, self.npar = module, dim, npar
-        self._directory, self._key = directory, key
-        self.all_parameters = np.arange(npar, dtype=np.int64)
-        self._scatter = {}
-        for order in COMPILED_ORDERS:
-            keys = derivative_keys(dim, order)
-            positions = np.array([k for _, k in scatter_indices(dim, order, keys)], dtype=np.int64)
-            self._scatter[order] = (len(keys), positions)
-
-    def _call(self, name: str, *args):
-        """A compiled function called with ``args`` (see ``_call_method``)."""
-        return self._call_method(name, "__call__", *args)
-
-    def _call_method(self, name: str, method: str, *args):
-        """Call a compiled function; numba's own cache files (loaded at the first call) are checked here.
-
-        Numba pickles its compiled code into ``__pycache__`` beside the
-        source, which the SHA-256 of ``field.py`` does not cover; a damaged
-        file there surfaces as an error raised inside numba's cache loader.
-        Then numba's part of the entry is deleted and the module compiled
-        afresh, once.
-        """
+def compile_integrator():
+    """The integrator's compiled module: from this process, or from its own cache entry (compiled there once per
+    machine, by the versions of ``integrator_key``); numba's files there are rebuilt if found damaged."""
+    if INTEGRATOR_MODULE in sys.modules:
+        return sys.modules[INTEGRATOR_MODULE]
+    key = integrator_key()
+    path = cache.entry(key, "integrator")
+    with timed("numba: integrator"), cache.locked(path):
+        if cache.read(path, key, "integrator", ".py") is None:
+            cache.store(path, key, integrator_source(), "integrator", ".py", generator=GENERATOR_VERSION)
         try:
-            return getattr(getattr(self.module, name), method)(*args)
+            return cache.import_entry(path, "integrator", INTEGRATOR_MODULE)
         except Exception as error:
             if not cache.raised_by_numba_cache(error):
                 raise
-            damage = error
-        warnings.warn(f"numba's cache beside {self._directory / 'field.py'} was damaged ({damage!r}): "
-                      f"compiling afresh", RuntimeWarning, stacklevel=3)
-        with cache.locked(self._directory):
-            cache.clear_compiled(self._directory)
-            self.module = cache.import_entry(self._directory, self._key)
-        return getattr(getattr(self.module, name), method)(*args)
+            warnings.warn(f"numba's cache beside {path / 'integrator.py'} was damaged ({error!r}): compiling afresh",
+                          RuntimeWarning, stacklevel=2)
+            cache.clear_compiled(path)
+            return cache.import_entry(path, "integrator", INTEGRATOR_MODULE)
 
-    @staticmethod
-    def _vector(x, size: int, what: str) -> np.ndarray:
-        array = np.asarray(x, dtype=float)
-        if array.shape != (size,):
-            raise ValueError(f"{what} must have shape ({size},), got {array.shape}")
-        return array
 
-    def evaluators(self, p):
-        """``(rhs(x), jacobian(x))`` at fixed ``p``, calling the compiled functions with no checks per call."""
-        import numba
+_LOADED: dict[str, object] = {}
 
-        p = np.ascontiguousarray(self._vector(p, self.npar, "p"))
-        vector = numba.types.float64[::1]
-        for name in ("f", "jac"):              # load (or repair) numba's cache once, without evaluating anything
-            self._call_method(name, "compile", (vector, vector, vector))
-        f, jac, n = self.module.f, self.module.jac, self.dim
 
-        def rhs(x):
-            out = np.empty(n)
-            f(x, p, out)
-            return out
+def compile_field(field):
+    """The compiled field (``compiled_field.CompiledField``): from this process, or from the disk cache, or
+    generated now (its core part; the other parts when first asked for)."""
+    from .compiled_field import CompiledField
 
-        def jacobian(x):
-            out = np.empty(n * n)
-            jac(x, p, out)
-            return out.reshape(n, n)
-        return rhs, jacobian
-
-    def rhs(self, x, p) -> np.ndarray:
-        """f(x, p)."""
-        out = np.empty(self.dim)
-        self._call("f", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
-        return out
-
-    def jacobian(self, x, p) -> np.ndarray:
-        """f_x(x, p), shape (n, n)."""
-        out = np.empty(self.dim * self.dim)
-        self._call("jac", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
-        return out.reshape(self.dim, self.dim)
-
-    def parameter_jacobian(self, x, p, indices=None) -> np.ndarray:
-        """f_p(x, p) for the parameters ``indices`` (default all), shape (n, len(indices))."""
-        ks = self.all_parameters if indices is None else np.asarray(indices, dtype=np.int64)
-        out = np.empty(self.dim * max(len(ks), 1))
-        self._call("fp", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), ks, out)
-        return out[:self.dim * len(ks)].reshape(self.dim, len(ks))
-
-    def jacobian_parameter_derivative(self, x, p) -> np.ndarray:
-        """∂f_x/∂p(x, p), shape (n, n, npar)."""
-        out = np.empty(max(self.dim * self.dim * self.npar, 1))
-        self._call("jp", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
-        return out[:self.dim * self.dim * self.npar].reshape(self.dim, self.dim, self.npar)
-
-    def second_form(self, x, p, u, w) -> np.ndarray:
-        """``D²f(x, p)[u, w]`` for real vectors."""
-        out = np.empty(self.dim)
-        self._call("d2", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"),
-                       self._vector(u, self.dim, "u"), self._vector(w, self.dim, "w"), out)
-        return out
-
-    def derivative(self, x, p, order: int) -> np.ndarray:
-        """The compiled k-th derivative tensor, its symmetric entries scattered back, shape (n,) + (n,)·k."""
-        count, positions = self._scatter[order]
-        out = np.empty(count * self.dim)
-        self._call(f"tensor{order}", self._vector(x, self.dim, "x"), self._vector(p, self.npar, "p"), out)
-        values = out.reshape(count, self.dim)
-        return values[positions].T.reshape((self.dim,) + (self.dim,) * order)
-
-    def integrate(self, y0, duration, p, ks, monodromy, direction, track, rtol, atol, max_steps):
-        """The compiled DOP853 integration of the augmented system (``integrator.integrate``)."""
-        return self._call("integrate", y0, duration, p, ks, monodromy, direction, track, rtol, atol, max_steps)
+    key = field_key(field)
+    if key not in _LOADED:
+        _LOADED[key] = CompiledField(field, cache.entry(key), key, compile_integrator())
+    return _LOADED[key]

@@ -38,7 +38,7 @@ from .codim2_events import flip_curve_events, fold_curve_events
 from .errors import CorrectorFailure, IntegrationError
 from .flow import Flow
 from .kinds import Kind
-from .problem import ContinuationProblem, Evaluation
+from .problem import ContinuationProblem, Evaluation, free_position
 from .results import CurvePoint, SpecialCurvePoint
 from .shooting import PeriodicOrbit, Shooting, monodromy_product, sorted_multipliers
 
@@ -152,7 +152,7 @@ class CurveProblem(ContinuationProblem):
         self.shooting, self.flow = shooting, shooting.flow
         self.tangent_flow = Flow(self.flow.field.tangent_field())
         self.base = np.array(parameters, dtype=float)
-        self.indices = tuple(int(i) for i in free)
+        self.indices = tuple(shooting.flow.field.parameter_index(i) for i in free)
         n, m = shooting.dim, shooting.segments
         self.n, self.m = n, m
         state = np.broadcast_to(np.asarray(scales.state, dtype=float), (n,))
@@ -321,6 +321,10 @@ class CurveProblem(ContinuationProblem):
         if self.label is not None:
             return self.label(u)
         return ", ".join(f"{x:.6g}" for x in self.free_values(u))
+
+    def free_position(self, parameter) -> int:
+        """Where the free parameter ``parameter`` (name or index) sits in ``u`` (rule 13)."""
+        return free_position(self.flow.field, self.indices, self.free, parameter)
 
     def describe_problem(self) -> str:
         """What curve, in which parameters, by which method (rule 12)."""

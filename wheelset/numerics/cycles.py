@@ -11,7 +11,7 @@ to a homoclinic orbit, ``homoclinic``) and its starts:
 * through two nearby orbits (``start_at_orbits``);
 * on a branch that crosses another at a known point along a known direction
   (``start_along``): the period-2 branch of a flip, the asymmetric branch of
-  a symmetry-breaking pitchfork (``switch_at_flip``, ``switch_at_symmetry_breaking``).
+  a symmetry-breaking pitchfork (``switching``).
 
 A sign test sees an odd number of crossings only, so a step is also halved
 when a multiplier near the unit circle moves by more than
@@ -24,21 +24,22 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.linalg import norm
 
 from . import events as ev
 from . import homoclinic
 from .checks import positive
 from .corrector import correct
-from .errors import RECOVERABLE, CorrectorFailure, IntegrationError, ShootingError, StartError
+from .errors import RECOVERABLE, CorrectorFailure, IntegrationError, StartError
 from .flow import Flow
 from .kinds import Kind
 from .palc import continuation
-from .problem import ContinuationProblem, Evaluation
+from .problem import ContinuationProblem, Evaluation, free_position
 from .results import Branch, CyclePoint, SpecialCycle
 from .shooting import PeriodicOrbit, Shooting, check_symmetry
 
-__all__ = ["CycleData", "MAX_MULTIPLIER_JUMP", "PeriodicOrbitProblem", "Scales", "cycle_at", "from_hopf",
-           "from_orbits", "switch_at_flip", "switch_at_symmetry_breaking"]
+__all__ = ["CycleData", "MAX_MULTIPLIER_JUMP", "PeriodicOrbitProblem", "RELATIVE_AMPLITUDE", "Scales", "cycle_at",
+           "first_amplitude", "from_hopf", "from_orbits"]
 
 MAX_MULTIPLIER_JUMP = 0.1
 """Largest accepted change of a Floquet multiplier of modulus ≤ 2 between consecutive points."""
@@ -60,6 +61,19 @@ def multiplier_jump(old: np.ndarray, new: np.ndarray) -> float:
 def _initial_amplitude(value, component: int) -> float:
     return positive(value, f"initial_amplitude (of the first cycle from a Hopf point, in the units of state "
                            f"component {component})")
+
+
+RELATIVE_AMPLITUDE = 1e-2
+"""The default first cycle from a Hopf point: this fraction of the equilibrium's size (its largest component, at
+least 1), so that it suits an equilibrium far from the origin as well as one at it."""
+
+START_TOLERANCE, START_ITERATIONS = 1e-9, 20
+"""Newton's tolerance (in the continuation's weighted norm) and its iterations for a branch's first points."""
+
+
+def first_amplitude(hopf) -> float:
+    """The default first amplitude at ``hopf``: ``RELATIVE_AMPLITUDE`` · max(1, ‖x_H‖∞)."""
+    return RELATIVE_AMPLITUDE * max(1.0, float(np.abs(hopf.state).max()))
 
 
 @dataclass(frozen=True)
@@ -101,12 +115,13 @@ class PeriodicOrbitProblem(ContinuationProblem):
     ``label(u)`` says where a point is, for messages (default: the parameter's value).
     """
 
-    def __init__(self, shooting: Shooting, parameters, parameter_index: int, scales: Scales, *,
+    def __init__(self, shooting: Shooting, parameters, parameter_index, scales: Scales, *,
                  amplitude_component: int = 0, coefficients: bool = True,
-                 homoclinic_distance: float = homoclinic.DISTANCE, label=None, initial_amplitude: float = 1e-5):
+                 homoclinic_distance: float = homoclinic.DISTANCE, label=None,
+                 initial_amplitude: float | None = None):
         self.shooting, self.flow = shooting, shooting.flow
         self.base = np.array(parameters, dtype=float)
-        self.parameter_index = int(parameter_index)
+        self.parameter_index = shooting.flow.field.parameter_index(parameter_index)
         n, m = shooting.dim, shooting.segments
         self.size = n * m + 1
         self.free = (self.size,)
@@ -116,20 +131,23 @@ class PeriodicOrbitProblem(ContinuationProblem):
         self.coefficients = bool(coefficients)
         self.homoclinic = homoclinic.HomoclinicStop(self.flow, self, homoclinic_distance)
         self.label = label
-        self.initial_amplitude = _initial_amplitude(initial_amplitude, self.amplitude_component)
+        self.initial_amplitude = (None if initial_amplitude is None
+                                  else _initial_amplitude(initial_amplitude, self.amplitude_component))
         self.reference = None
 
     @classmethod
-    def for_hopf(cls, shooting: Shooting, hopf, initial_amplitude: float = 1e-5, scales: Scales | None = None,
-                 **options) -> "PeriodicOrbitProblem":
+    def for_hopf(cls, shooting: Shooting, hopf, initial_amplitude: float | None = None,
+                 scales: Scales | None = None, **options) -> "PeriodicOrbitProblem":
         """The problem for the cycles born at ``hopf``, scaled (unless ``scales`` are given) by its eigenvector,
         ω and parameter.
 
-        The states are weighed by 100 times the first cycle's size in each component (``initial_amplitude``
-        in component ``amplitude_component``), the period by 2π/ω and the parameter by its value.
+        The first cycle's amplitude (in component ``amplitude_component``) is ``initial_amplitude``, by default
+        ``RELATIVE_AMPLITUDE`` times the size of the equilibrium (``first_amplitude``).  The states are weighed
+        by 100 times the first cycle's size in each component, the period by 2π/ω and the parameter by its value.
         """
         component = options.get("amplitude_component", 0)
-        initial_amplitude = _initial_amplitude(initial_amplitude, component)
+        initial_amplitude = (first_amplitude(hopf) if initial_amplitude is None
+                             else _initial_amplitude(initial_amplitude, component))
         if scales is None:
             q = hopf.normal_form.q
             scales = Scales(2 * np.abs(q) / abs(q[component]) * initial_amplitude * 100, 2 * np.pi / hopf.omega,
@@ -224,6 +242,10 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return (f"{kind} of a {self.shooting.dim}-dimensional field by {self.shooting.segments}-segment shooting, "
                 f"parameter {self.flow.field.parameter_names[self.parameter_index]} free")
 
+    def free_position(self, parameter) -> int:
+        """Where the free parameter ``parameter`` (name or index) sits in ``u`` (rule 13)."""
+        return free_position(self.flow.field, (self.parameter_index,), self.free, parameter)
+
     def evaluation_of(self, orbit: PeriodicOrbit) -> Evaluation:
         """The evaluation at an orbit already on the branch (no Newton step); its anchor becomes the orbit's point."""
         self.reference = orbit.state.copy()
@@ -234,27 +256,53 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return self.evaluation_of(first), self.evaluation_of(second)
 
     def start_at_hopf(self, hopf, amplitude: float | None = None) -> tuple[Evaluation, Evaluation]:
-        """The two cycles of amplitudes ``amplitude`` and twice that predicted by ``hopf``'s normal form."""
-        amplitude = self.initial_amplitude if amplitude is None else amplitude
+        """The two cycles at distances ``amplitude`` and twice that from ``hopf`` along its normal form's
+        prediction, each corrected with the parameter free (``hopf_cycle``)."""
+        if amplitude is None:
+            amplitude = first_amplitude(hopf) if self.initial_amplitude is None else self.initial_amplitude
         if self.shooting.symmetry is not None:
             check_symmetry(self.flow, self.shooting.symmetry, hopf.parameters)
             q = hopf.normal_form.q
             if not np.allclose(self.shooting.symmetry @ q, -q, atol=1e-9):
                 raise ValueError("the Hopf eigenvector q is not odd under the symmetry (S q ≠ −q): the cycles born "
                                  "here are not symmetric in the sense x(t + T/2) = S x(t)")
-        return self.start_at_orbits(*(self._hopf_cycle(hopf, size) for size in (amplitude, 2 * amplitude)))
+        return self.start_at_orbits(*(self.hopf_cycle(hopf, size) for size in (amplitude, 2 * amplitude)))
 
-    def _hopf_cycle(self, hopf, size: float) -> PeriodicOrbit:
+    def hopf_cycle(self, hopf, size: float) -> PeriodicOrbit:
+        """The cycle of amplitude about ``size`` born at ``hopf``.
+
+        The normal form predicts it (``p − p_H ≈ −Re c1 |z|² / d1``, period ``2π / (ω + Im c1 |z|²)``); Newton
+        corrects it on the hyperplane through the prediction normal to its offset from the Hopf point, with the
+        parameter and the period free.  At a fixed parameter the correction is ill-posed near the Hopf point
+        (the cycle's radial multiplier is 1 − O(|c1| |z|²)); with the parameter free it is regular.
+        """
         q, component = hopf.normal_form.q, self.amplitude_component
         z = size / (2 * abs(q[component]))
         p = np.array(hopf.parameters, dtype=float)
         p[hopf.parameter_index] = hopf.parameter - hopf.lyapunov * z ** 2 / hopf.transversality
         period = 2 * np.pi / (hopf.omega + hopf.c1.imag * z ** 2)
+        where = (f"from the Hopf point at {self.describe(np.array([hopf.parameter]))} with amplitude {size:g} "
+                 f"(in state component {component})")
         try:
-            return self.shooting.correct(hopf.state + 2 * np.real(z * q), period, p)
-        except (ShootingError, IntegrationError) as err:
-            raise StartError(f"could not start from the Hopf point at parameter {hopf.parameter:.8g} with "
-                             f"amplitude {size:g}: {err}") from err
+            points = self.shooting.initial_points(hopf.state + 2 * np.real(z * q), period, p)
+            predicted = np.concatenate([points.ravel(), [period, p[self.parameter_index]]])
+            origin = np.concatenate([np.tile(hopf.state, self.shooting.segments),
+                                     [2 * np.pi / hopf.omega, hopf.parameter]])
+            self.reference = points[0].copy()
+            u, evaluation, _ = correct(self, predicted, predicted - origin, START_TOLERANCE, START_ITERATIONS,
+                                       anticipate=False)
+        except RECOVERABLE as err:
+            raise StartError(f"could not start {where}: {err}. A first cycle too small or too large for the "
+                             f"problem fails so: try another initial_amplitude (larger if the Hopf point is "
+                             f"nearly degenerate, smaller if the prediction is poor), or more shooting segments "
+                             f"for a long or strongly unstable cycle") from err
+        finally:
+            self.reference = None
+        orbit = self.shooting.orbit(*self.unpack(u), evaluation.data.runs)
+        if np.linalg.norm(self.flow.rhs(orbit.state, orbit.parameters)) <= 1e-10 * max(1.0, norm(orbit.state)):
+            raise StartError(f"the first cycle {where} collapsed onto the equilibrium; try a larger "
+                             "initial_amplitude")
+        return orbit
 
     def start_along(self, base: PeriodicOrbit, direction: np.ndarray, amplitude: float, where: str, reject=None):
         """A branch through ``base`` along ``direction`` (unknowns' space): ``base``'s evaluation and a corrected
@@ -269,7 +317,8 @@ class PeriodicOrbitProblem(ContinuationProblem):
         for size in amplitude / 2.0 ** np.arange(5):
             h = size * np.sqrt(self.weights[:n].max())
             try:
-                u, evaluation, _ = correct(self, u0 + h * direction, direction, 1e-9, 20)
+                u, evaluation, _ = correct(self, u0 + h * direction, direction, START_TOLERANCE,
+                                           START_ITERATIONS)
             except RECOVERABLE as err:
                 tried.append(f"{size:.3g}: {err}")
                 continue
@@ -302,82 +351,11 @@ def from_hopf(problem: PeriodicOrbitProblem, hopf, settings=None, **loop) -> Bra
     return continuation(problem, *problem.start_at_hopf(hopf), settings, **loop)
 
 
-def _sampled(flow: Flow, orbit: PeriodicOrbit, vector, duration: float, segments: int):
-    """The orbit's state and ``vector``'s image under the flow at the starts of ``segments`` equal segments."""
-    base, images = [], []
-    for t in np.arange(segments) * duration / segments:
-        run = flow.run(orbit.state, t, orbit.parameters, direction=vector)
-        base.append(run.x)
-        images.append(run.z1)
-    return np.array(base), np.array(images)
-
-
-def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index: int, scales: Scales, amplitude: float,
-                   segments: int = 1, **options):
-    """The period-2 branch born at the flip ``pd``: ``(problem, first, second)``, from the doubled orbit along
-    the flip eigenfunction (``scales.period`` is ignored: the doubled period sets it)."""
-    orbit = pd.orbit
-    values, vectors = np.linalg.eig(orbit.monodromy)
-    v0 = np.real(vectors[:, int(np.argmin(np.abs(values + 1)))])
-    v0 /= np.abs(v0).max()
-    doubled_period = 2 * orbit.period
-    shooting = Shooting(flow, segments)
-    base, images = _sampled(flow, orbit, v0, doubled_period, segments)
-    doubled = shooting.orbit(base, doubled_period, orbit.parameters)
-    problem = PeriodicOrbitProblem(shooting, orbit.parameters, parameter_index,
-                                   Scales(scales.state, doubled_period, scales.parameter), **options)
-    direction = np.concatenate([images.ravel(), [0.0, 0.0]])
-    return (problem, *problem.start_along(doubled, direction, amplitude, f"the flip at parameter {pd.parameter:.8g}"))
-
-
 JUMP_LIMIT = 3.0
 """A first step onto a new branch whose corrected point lies more than this many step lengths from the start (in
 the continuation's weighted norm) has converged onto some other branch, and is refused."""
 
-ASYMMETRY_FLOOR = 1e-2
-"""A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| (at the orbit's first point,
-its components weighted as the step weighs them) exceeds this fraction of its step: on the asymmetric branch it
-grows like the step (with m segments the first point carries about 1/√m of it), on the symmetric one it is the
-corrector's error."""
-
-
-def switch_at_symmetry_breaking(flow: Flow, sbp: SpecialCycle, parameter_index: int, scales: Scales,
-                                amplitude: float, segments: int = 1, **options):
-    """The asymmetric branch born at the pitchfork ``sbp`` of symmetric cycles: ``(problem, first, second)``.
-
-    At the pitchfork the half-period map H has an eigenvector v for −1, so M = H² has v for +1 besides the
-    trivial f: the asymmetric cycles leave the symmetric one along v, continued over whole periods (no symmetry).
-    """
-    orbit = sbp.orbit
-    if orbit.half_map is None:
-        raise ValueError("a symmetry-breaking pitchfork needs a symmetric cycle (one with a half-period map)")
-    values, vectors = np.linalg.eig(orbit.half_map)
-    v0 = np.real(vectors[:, int(np.argmin(np.abs(values + 1)))])
-    v0 /= np.abs(v0).max()
-    shooting = Shooting(flow, segments)
-    base, images = _sampled(flow, orbit, v0, orbit.period, segments)
-    whole = shooting.orbit(base, orbit.period, orbit.parameters)
-    problem = PeriodicOrbitProblem(shooting, orbit.parameters, parameter_index, Scales(scales.state, orbit.period,
-                                                                                      scales.parameter), **options)
-    direction = np.concatenate([images.ravel(), [0.0, 0.0]])
-    where = f"the pitchfork at parameter {sbp.parameter:.8g}"
-    S = orbit.symmetry
-    # the gap in the units of the step's size: each component weighted as the step weighs it
-    units = np.sqrt(problem.weights[:flow.dim] / problem.weights[:flow.dim].max())
-
-    def symmetric(candidate: PeriodicOrbit, size: float):
-        # Newton may come back to the symmetric branch (the step's hyperplane cuts it too, as near a fold):
-        # the cycle it reached is then its own mirror image half a period on, x(T/2) = S x(0).
-        half = flow.run(candidate.state, candidate.period / 2, candidate.parameters).x
-        gap = np.abs(units * (S @ half - candidate.state)).max()
-        if gap < ASYMMETRY_FLOOR * abs(size):
-            return (f"came back to the symmetric branch (|S x(T/2) − x(0)| = {gap:.1e}, below "
-                    f"{ASYMMETRY_FLOOR:g} × the step)")
-        return None
-    return (problem, *problem.start_along(whole, direction, amplitude, where, reject=symmetric))
-
-
-def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: int, segments: int | None = None,
+def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index, segments: int | None = None,
              amplitude_component: int = 0, other: CyclePoint | None = None) -> CyclePoint:
     """The cycle at exactly ``parameter``, corrected by shooting from the nearby branch point ``near``.
 
@@ -388,7 +366,7 @@ def cycle_at(flow: Flow, near: CyclePoint, parameter: float, parameter_index: in
     cycles, whose Newton basin is small).  Raises ``ShootingError`` if Newton fails.
     """
     p = np.array(near.orbit.parameters, dtype=float)
-    p[parameter_index] = parameter
+    p[flow.field.parameter_index(parameter_index)] = parameter
     shooting = Shooting(flow, len(near.orbit.points) if segments is None else segments,
                         symmetry=near.orbit.symmetry)
     state, period = near.orbit.state, near.period

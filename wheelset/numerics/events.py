@@ -255,13 +255,15 @@ class BranchPoint(Event):
 
 
 class ParameterValue(Event):
-    """UZ: free parameter number ``which`` (in the order of ``problem.free``) equals ``value``."""
+    """UZ: the free parameter ``parameter`` (its name, or its index in the parameter vector) equals ``value``."""
 
     kind = Kind.UZ
 
-    def __init__(self, which: int, value: float):
-        self.which, self.target = int(which), float(value)
+    def __init__(self, parameter, value: float):
+        if not isinstance(parameter, (str, int, np.integer)) or isinstance(parameter, bool):
+            raise TypeError(f"parameter must be a parameter's name or index, got {parameter!r}")
+        self.parameter, self.target = parameter, float(value)
 
     def value(self, problem, state) -> float:
         """The free parameter's value minus the chosen one."""
-        return float(state.u[problem.free[self.which]] - self.target)
+        return float(state.u[problem.free_position(self.parameter)] - self.target)

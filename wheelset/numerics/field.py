@@ -11,10 +11,18 @@ code that ``codegen`` writes once per field into a disk cache (``cache``).
 """
 from __future__ import annotations
 
+from functools import cached_property
+from typing import TYPE_CHECKING
+
+import numpy as np
 import sympy as sp
 
 from . import codegen
-from .tensors import contract, symmetric_tensor_function
+from .llvm_ir import check_compilable
+from .tensors import contract, derivative_keys
+
+if TYPE_CHECKING:
+    from .compiled_field import CompiledField
 
 __all__ = ["NON_SMOOTH", "SymbolicVectorField", "VectorField", "check_smooth"]
 
@@ -26,8 +34,9 @@ class VectorField:
        parameter vector ``p``, in order (a parameter is addressed by its position, ``parameter_index``);
     2. ``rhs(x, p)``, the field, shape ``(n,)``;
     3. ``jacobian(x, p)``, ``D_x f``, shape ``(n, n)``;
-    4. ``parameter_jacobian(x, p)``, ``D_p f``, shape ``(n, len(p))``;
-    5. ``jacobian_parameter_derivative(x, p)``, ``D_p D_x f``, shape ``(n, n, len(p))``;
+    4. ``parameter_jacobian(x, p, indices=None)``, ``D_p f`` for the parameters ``indices`` (all by default), shape
+       ``(n, len(indices))``;
+    5. ``jacobian_parameter_derivative(x, p, indices=None)``, ``D_p D_x f`` likewise, shape ``(n, n, len(indices))``;
     6. ``derivative(x, p, order)``, the symmetric tensor ``D_x^order f``, shape ``(n,) + (n,)*order``, for every
        order the algorithms use (2 and 3 for Hopf points and cycles, up to 5 for the second Lyapunov coefficient).
 
@@ -47,12 +56,12 @@ class VectorField:
         """``D_x f(x, p)``, shape ``(n, n)`` (rule 3)."""
         raise NotImplementedError
 
-    def parameter_jacobian(self, x, p):
-        """``D_p f(x, p)``, shape ``(n, len(p))`` (rule 4)."""
+    def parameter_jacobian(self, x, p, indices=None):
+        """``D_p f(x, p)`` for the parameters ``indices`` (all by default), shape ``(n, len(indices))`` (rule 4)."""
         raise NotImplementedError
 
-    def jacobian_parameter_derivative(self, x, p):
-        """``D_p D_x f(x, p)``, shape ``(n, n, len(p))`` (rule 5)."""
+    def jacobian_parameter_derivative(self, x, p, indices=None):
+        """``D_p D_x f(x, p)`` for the parameters ``indices``, shape ``(n, n, len(indices))`` (rule 5)."""
         raise NotImplementedError
 
     def derivative(self, x, p, order: int):
@@ -64,12 +73,20 @@ class VectorField:
         loop (a subclass may make them faster than ``rhs(x, p)``; by default they are those)."""
         return (lambda x: self.rhs(x, p)), (lambda x: self.jacobian(x, p))
 
-    def parameter_index(self, name: str) -> int:
-        """Position of the parameter called ``name`` in the parameter vector."""
-        try:
-            return self.parameter_names.index(name)
-        except ValueError:
-            raise ValueError(f"no parameter {name!r}; the parameters are {list(self.parameter_names)}") from None
+    def parameter_index(self, parameter) -> int:
+        """Position in the parameter vector of ``parameter``, given by its name or by that position: the one index
+        space of every function that takes a parameter (``locate_hopf``, the problems, ``ParameterValue``)."""
+        names = list(self.parameter_names)
+        if isinstance(parameter, str):
+            if parameter not in names:
+                raise ValueError(f"no parameter {parameter!r}; the parameters are {names}")
+            return names.index(parameter)
+        if isinstance(parameter, (bool, np.bool_)) or not isinstance(parameter, (int, np.integer)):
+            raise TypeError(f"a parameter is given by its name or its index, got {parameter!r}")
+        if not 0 <= parameter < len(names):
+            raise ValueError(f"parameter index {parameter} out of range: the parameters are {names} "
+                             f"(indices 0 to {len(names) - 1})")
+        return int(parameter)
 
     def B(self, x, p, u, v):
         """Second-order form, eq.(11) of the paper: ``D²f(x, p)[u, v]``."""
@@ -123,16 +140,39 @@ class SymbolicVectorField(VectorField):
         if unknown:
             raise ValueError(f"expressions contain undeclared symbols {sorted(map(str, unknown))}")
         check_smooth(self.expressions, "vector field component")
+        check_compilable(self.expressions, "vector field component")
         self.parameter_names = tuple(str(s) for s in self.parameters)
-        self._higher: dict[int, object] = {}
         self._compiled = None
+        self._derivative_tables: dict[int, dict] = {}
 
     @property
-    def compiled(self) -> "codegen.CompiledField":
+    def compiled(self) -> CompiledField:
         """The generated module that evaluates this field (generated, or loaded from the cache, at first use)."""
         if self._compiled is None:
             self._compiled = codegen.compile_field(self)
         return self._compiled
+
+    @cached_property
+    def jacobian_expressions(self) -> sp.Matrix:
+        """The symbolic Jacobian ``D_x f`` (differentiated once, for every part of the code that needs it)."""
+        return self.expressions.jacobian(self.state)
+
+    def derivative_expressions(self, order: int) -> dict[tuple[int, ...], list]:
+        """The distinct partial derivatives of order ``order`` ≥ 1, by sorted index tuple (``tensors.derivative_keys``):
+        ``{(j1, …, jk): [∂ᵏf_i/∂x_j1…∂x_jk for each i]}``, each differentiated once from the one of order k − 1
+        (kept: the tensors and the directional forms share them)."""
+        if order < 1:
+            raise ValueError(f"derivative order must be at least 1, got {order}")
+        if order not in self._derivative_tables:
+            if order == 1:
+                J = self.jacobian_expressions
+                table = {(j,): list(J[:, j]) for j in range(self.dim)}
+            else:
+                lower = self.derivative_expressions(order - 1)
+                table = {key: [sp.diff(e, self.state[key[-1]]) for e in lower[key[:-1]]]
+                         for key in derivative_keys(self.dim, order)}
+            self._derivative_tables[order] = table
+        return self._derivative_tables[order]
 
     def tangent_field(self) -> "SymbolicVectorField":
         """The field ``(x, z)' = (f(x, p), f_x(x, p) z)`` on ℝ²ⁿ: the flow with its first variation.
@@ -142,7 +182,7 @@ class SymbolicVectorField(VectorField):
         systems of codimension-2 curves differentiate exactly.
         """
         z = sp.symbols(f"_z0:{self.dim}")
-        J = self.expressions.jacobian(self.state)
+        J = self.jacobian_expressions
         return SymbolicVectorField(list(self.expressions) + list(J * sp.Matrix(z)), self.state + z, self.parameters)
 
     def rhs(self, x, p):
@@ -158,22 +198,19 @@ class SymbolicVectorField(VectorField):
         """f_x(x, p), shape (n, n)."""
         return self.compiled.jacobian(x, p)
 
-    def parameter_jacobian(self, x, p):
-        """f_p(x, p), shape (n, number of parameters)."""
-        return self.compiled.parameter_jacobian(x, p)
+    def parameter_jacobian(self, x, p, indices=None):
+        """f_p(x, p) for the parameters ``indices`` (all by default), shape (n, len(indices)); each column is
+        derived and compiled when first asked for."""
+        return self.compiled.parameter_jacobian(x, p, indices)
 
-    def jacobian_parameter_derivative(self, x, p):
-        """∂f_x/∂p(x, p), shape (n, n, number of parameters)."""
-        return self.compiled.jacobian_parameter_derivative(x, p)
+    def jacobian_parameter_derivative(self, x, p, indices=None):
+        """∂f_x/∂p(x, p) for the parameters ``indices`` (all by default), shape (n, n, len(indices))."""
+        return self.compiled.jacobian_parameter_derivative(x, p, indices)
 
     def derivative(self, x, p, order: int):
-        """The k-th derivative tensor Dᵏf(x, p), shape (n,) + (n,)·k: compiled for low orders, from sympy above."""
+        """The k-th derivative tensor Dᵏf(x, p), shape (n,) + (n,)·k, compiled when first asked for."""
         if order < 1:
             raise ValueError(f"derivative order must be at least 1, got {order}")
         if order == 1:
             return self.jacobian(x, p)
-        if order in codegen.COMPILED_ORDERS:
-            return self.compiled.derivative(x, p, order)
-        if order not in self._higher:  # only the second Lyapunov coefficient needs these: lambdified once
-            self._higher[order] = symmetric_tensor_function(self.expressions, self.state, self.parameters, order)
-        return self._higher[order](x, p)
+        return self.compiled.derivative(x, p, order)

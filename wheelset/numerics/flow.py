@@ -147,3 +147,20 @@ class Flow:
         tracked = track is not None
         return FlowResult(x, self.rhs(x, p), M, S, z1, z2, energy, int(steps),
                           float(peak) if tracked else None, float(peak_time) if tracked else None)
+
+    def sample(self, x0, duration: float, p, count: int, *, rtol: float = 1e-11, atol: float = 1e-14,
+               max_steps: int = 100_000) -> np.ndarray:
+        """The states at times ``k · duration / count``, k = 0 … count − 1, of the orbit from ``x0``, shape
+        ``(count, n)``: each interval integrated as ``run`` integrates it, in one compiled call.  Raises
+        ``IntegrationError`` if the integrator gives up."""
+        duration = non_negative(duration, "the integration time (duration)")
+        if int(count) < 1:
+            raise ValueError(f"count (the number of samples) must be at least 1, got {count}")
+        x0 = vector(x0, self.dim, "x0")
+        states, ok = self.compiled.sample(x0, duration, np.asarray(p, dtype=float), int(count), float(rtol),
+                                          float(atol), int(max_steps))
+        self.integrations += int(count) - 1
+        if not ok:
+            raise IntegrationError(f"sampling the orbit from {x0} over a time {duration:g} failed at sample "
+                                   f"{len(states)} (step limit {max_steps} or step-size underflow)")
+        return states

@@ -56,12 +56,8 @@ class Approach:
 def sample(flow: Flow, orbit: PeriodicOrbit, span: float, samples: int = SAMPLES) -> np.ndarray:
     """States along the computed part of ``orbit`` (each segment of duration ``span`` from its point)."""
     per_segment = max(samples // len(orbit.points), 2)
-    states = []
-    for x in orbit.points:
-        for _ in range(per_segment):
-            states.append(x)
-            x = flow.run(x, span / per_segment, orbit.parameters).x
-    return np.array(states)
+    return np.concatenate([flow.sample(x, span, orbit.parameters, per_segment)
+                           for x in orbit.points])
 
 
 def equilibrium_near(flow: Flow, start, parameters, iterations: int = 30, tolerance: float = 1e-12):

@@ -92,8 +92,10 @@ def leading_real_part(field: VectorField, state, parameters) -> float:
     return float(np.max(np.linalg.eigvals(field.jacobian(state, parameters)).real))
 
 
-def hopf_point_at(field: VectorField, state, parameters, index: int, rtol: float = 1e-6) -> HopfPoint:
-    """Normal form and transversality of a point already known to be Hopf."""
+def hopf_point_at(field: VectorField, state, parameters, index, rtol: float = 1e-6) -> HopfPoint:
+    """Normal form and transversality of a point already known to be Hopf, parameter ``index`` (a name or an
+    index) free."""
+    index = field.parameter_index(index)
     state = np.asarray(state, dtype=float)
     parameters = np.asarray(parameters, dtype=float)
     A = field.jacobian(state, parameters)
@@ -106,8 +108,8 @@ def hopf_point_at(field: VectorField, state, parameters, index: int, rtol: float
         rtol=rtol)
     # The equilibrium may move with the parameter: dx/dp = −A⁻¹ f_p, and the
     # Jacobian's total derivative picks up D²f[·, dx/dp].
-    dx = -np.linalg.solve(A, field.parameter_jacobian(state, parameters)[:, index])
-    dA = field.jacobian_parameter_derivative(state, parameters)[:, :, index] + np.einsum("ijk,k->ij", D2, dx)
+    dx = -np.linalg.solve(A, field.parameter_jacobian(state, parameters, [index])[:, 0])
+    dA = field.jacobian_parameter_derivative(state, parameters, [index])[:, :, 0] + np.einsum("ijk,k->ij", D2, dx)
     d1 = float(np.vdot(normal_form.p, dA @ normal_form.q).real)
     return HopfPoint(state, parameters, index, normal_form, d1)
 
@@ -135,7 +137,7 @@ def follow_equilibrium(field: VectorField, state, parameters, tolerance: float =
                            f"{np.asarray(parameters)} in {max_iterations} iterations")
 
 
-def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
+def locate_hopf(field: VectorField, state, parameters, index, bracket,
                 samples: int = 400, xtol: float = 1e-12) -> HopfPoint:
     """The first Hopf point of the equilibrium ``state`` as ``parameters[index]`` runs over ``bracket``.
 
@@ -146,6 +148,7 @@ def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
     spectrum does not cross the imaginary axis in the bracket, and ``NotSimpleHopfError`` if the crossing is not
     a simple Hopf point (e.g. a real eigenvalue crossing).
     """
+    index = field.parameter_index(index)
     state = np.asarray(state, dtype=float)
     lo, hi = interval(bracket, "bracket")
     whole(samples, "samples", minimum=2)
@@ -170,8 +173,12 @@ def locate_hopf(field: VectorField, state, parameters, index: int, bracket,
             f"(leading real part from {values[0]:.4g} to {values[-1]:.4g}); widen the bracket",
             (values[0], values[-1]))
     k = crossings[0]
-    root = brentq(g, grid[k], grid[k + 1], args=(states[k],), xtol=xtol * max(1.0, abs(grid[k])),
-                  rtol=4 * np.finfo(float).eps)
+    ends = grid[k], grid[k + 1]
+    at_ends = [g(value, states[k]) for value in ends]
+    if at_ends[0] * at_ends[1] < 0:
+        root = brentq(g, *ends, args=(states[k],), xtol=xtol * max(1.0, abs(grid[k])), rtol=4 * np.finfo(float).eps)
+    else:  # the crossing sits on a grid point, where rounding decides the sign
+        root = ends[int(np.argmin(np.abs(at_ends)))]
     point = with_parameter(parameters, index, root)
     try:
         return hopf_point_at(field, follow_equilibrium(field, states[k], point), point, index)

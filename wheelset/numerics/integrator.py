@@ -1,10 +1,11 @@
-"""The compiled integrator of a field's flow and its variational equations: Dormand–Prince 8(5,3) (``dop853``).
+"""The compiled integrator of a field's flow and its variational equations: Dormand–Prince 8(5,3) (``dop853``),
+compiled once per machine, generic over the field.
 
-``codegen`` generates, for each field, numba functions of the field and its
-derivatives, and appends the code of this module from the marker below, so
-that the integrator calls them directly (compiled together, cached together).
-Above the marker stands a field of its own, the rotation ``x' = −p y,
-y' = p x``, so that this module runs, and is tested, as it is.
+``codegen`` writes the code of this module from the marker below into the disk cache as an entry of its own,
+where numba compiles it once, with the explicit signatures below, into its own cache: every field of every
+later process uses that one compilation.  A field enters by the addresses of its compiled functions
+(``native``: ``f``, ``f`` with ``f_x``, ``D²f[u, w]`` and the columns of ``f_p`` asked for, each
+``void(double* x, double* p, …, double* out)``), so a new field compiles only its own functions.
 
 ``integrate`` advances the augmented system
 
@@ -21,99 +22,39 @@ safety 0.9).  It also tracks the largest ``|x_c|`` of one component along the
 way, by cubic Hermite interpolation on each step, so that the amplitude of a
 cycle costs no extra integration.  A step whose error estimate is NaN (a
 stage overflowed) counts as rejected and shrinks the step.
+
+``evaluate`` and ``evaluate_form`` call one of a field's functions from Python (``compiled_field.CompiledField``).
 """
 import numba
 import numpy as np
+from numba import types
 
 from wheelset.numerics.dop853 import A as _A
 from wheelset.numerics.dop853 import B as _B
 from wheelset.numerics.dop853 import E3 as _E3
 from wheelset.numerics.dop853 import E5 as _E5
 from wheelset.numerics.dop853 import STAGES as _STAGES
+from wheelset.numerics.native import call_native
 
-N = 2
-
-
-@numba.njit(cache=True)
-def f(x, p, out):
-    """The stand-in field (a rotation at rate p[0]) that the generated module replaces."""
-    out[0] = -p[0] * x[1]
-    out[1] = p[0] * x[0]
-
-
-@numba.njit(cache=True)
-def fj(x, p, out):
-    """The stand-in field and its Jacobian (``out[:N]``, then row-major ``out[N:]``)."""
-    f(x, p, out)
-    out[2], out[3], out[4], out[5] = 0.0, -p[0], p[0], 0.0
-
-
-@numba.njit(cache=True)
-def fp(x, p, ks, out):
-    """The stand-in field's derivative with respect to the parameters ``ks``."""
-    nk = ks.shape[0]
-    for j in range(nk):
-        out[0 * nk + j] = -x[1]
-        out[1 * nk + j] = x[0]
-
-
-@numba.njit(cache=True)
-def d2(x, p, u, w, out):
-    """The stand-in field's second derivative D²f[u, w] (zero: the rotation is linear)."""
-    out[0] = 0.0
-    out[1] = 0.0
+_WEIGHTS = np.vstack([_A, _B[None, :]])
+"""Row s < 12: the stage coefficients a_sj; row 12: the weights b_j of the new point."""
+_vector, _addresses, _matrix, _real = types.float64[::1], types.int64[::1], types.float64[:, ::1], types.float64
+SLOT_F, SLOT_FJ, SLOT_D2 = 0, 1, 2
+"""Positions in a field's address vector: ``f``, ``f`` with ``f_x``, ``D²f[u, w]``; the columns of ``f_p`` for the
+sensitivities follow, one address each."""
+RESULT = types.Tuple((_vector, types.int64, types.boolean, _real, _real))
+"""What ``integrate`` returns: (y(T), accepted steps, ok, max ``|x_track|``, its time)."""
+_HERMITE = types.UniTuple(_real, 2)(_real, _real, _real, _real, _real)
+_ERROR_NORM = _real(_vector, _vector, _matrix, _real, _real, _real)
+_AUGMENTED = types.void(_addresses, types.int64, _vector, _vector, types.boolean, types.boolean, _vector, _vector,
+                        _vector, _vector)
+_INTEGRATE = RESULT(_addresses, types.int64, _vector, _real, _vector, types.boolean, types.boolean, types.int64,
+                    _real, _real, types.int64)
 
 
 # --- the integrator: codegen copies this module from here on ---
 
-@numba.njit(cache=True)
-def augmented(y, p, ks, mono, direc, out, FJ, Fp, d2v):
-    """The right-hand side of the augmented system at ``y`` (blocks as switched on), written into ``out``."""
-    nk = ks.shape[0]
-    if not (mono or nk > 0 or direc):
-        f(y, p, FJ)
-        for i in range(N):
-            out[i] = FJ[i]
-        return
-    fj(y, p, FJ)
-    for i in range(N):
-        out[i] = FJ[i]
-    o = N
-    if mono:
-        for i in range(N):
-            for j in range(N):
-                acc = 0.0
-                for m in range(N):
-                    acc += FJ[N + i * N + m] * y[o + m * N + j]
-                out[o + i * N + j] = acc
-        o += N * N
-    if nk > 0:
-        fp(y, p, ks, Fp)
-        for c in range(nk):
-            for i in range(N):
-                acc = Fp[i * nk + c]
-                for m in range(N):
-                    acc += FJ[N + i * N + m] * y[o + c * N + m]
-                out[o + c * N + i] = acc
-        o += nk * N
-    if direc:
-        z1 = o
-        z2 = o + N
-        d2(y, p, y[z1:z1 + N], y[z1:z1 + N], d2v)
-        energy = 0.0
-        for i in range(N):
-            a1 = 0.0
-            a2 = d2v[i]
-            for m in range(N):
-                a1 += FJ[N + i * N + m] * y[z1 + m]
-                a2 += FJ[N + i * N + m] * y[z2 + m]
-            out[z1 + i] = a1
-            out[z2 + i] = a2
-            energy += y[z1 + i] * y[z1 + i]
-        out[z2 + N] = energy
-
-
-@numba.njit(cache=True)
+@numba.njit(_HERMITE, cache=True)
 def hermite_extremum(y0, y1, f0, f1, h):
     """Largest ``|p(s)|`` of the cubic Hermite interpolant on one step, and where (fraction of h)."""
     best = abs(y1)
@@ -147,7 +88,7 @@ def hermite_extremum(y0, y1, f0, f1, h):
     return best, where
 
 
-@numba.njit(cache=True)
+@numba.njit(_ERROR_NORM, cache=True)
 def error_norm(y, ynew, K, h, rtol, atol):
     """Hairer's error measure of a step: the 5th-order estimate, damped by the 3rd-order one (≤ 1: accept)."""
     size = y.shape[0]
@@ -167,41 +108,68 @@ def error_norm(y, ynew, K, h, rtol, atol):
     return h * err5 / np.sqrt((err5 + 0.01 * err3) * size)
 
 
-@numba.njit(cache=True)
-def trial_step(y, h, p, ks, mono, direc, K, tmp, ynew, FJ, Fp, d2v):
-    """The stages of one step of size h from y (K[0] = f(y) on entry), the new point in ``ynew`` and K[12]."""
-    size = y.shape[0]
-    for s in range(1, _STAGES):
-        for i in range(size):
-            acc = 0.0
-            for j in range(s):
-                acc += _A[s, j] * K[j, i]
-            tmp[i] = y[i] + h * acc
-        augmented(tmp, p, ks, mono, direc, K[s], FJ, Fp, d2v)
-    for i in range(size):
-        acc = 0.0
-        for j in range(_STAGES):
-            acc += _B[j] * K[j, i]
-        ynew[i] = y[i] + h * acc
-    augmented(ynew, p, ks, mono, direc, K[_STAGES], FJ, Fp, d2v)
+@numba.njit(_AUGMENTED, cache=True)
+def augmented(fields, n, y, p, mono, direc, out, FJ, Fp, d2v):
+    """The right-hand side of the augmented system at ``y`` (blocks as switched on), written into ``out``, with
+    work arrays for f and f_x (``FJ``, n + n²), a column of f_p (``Fp``, n) and D²f[z1, z1] (``d2v``, n)."""
+    nk = fields.shape[0] - 3
+    if not (mono or nk > 0 or direc):
+        call_native(fields[SLOT_F], y, p, out)
+        return
+    call_native(fields[SLOT_FJ], y, p, FJ)
+    for i in range(n):
+        out[i] = FJ[i]
+    o = n
+    if mono:
+        for i in range(n):
+            for j in range(n):
+                acc = 0.0
+                for m in range(n):
+                    acc += FJ[n + i * n + m] * y[o + m * n + j]
+                out[o + i * n + j] = acc
+        o += n * n
+    for c in range(nk):
+        call_native(fields[3 + c], y, p, Fp)
+        for i in range(n):
+            acc = Fp[i]
+            for m in range(n):
+                acc += FJ[n + i * n + m] * y[o + m]
+            out[o + i] = acc
+        o += n
+    if direc:
+        z1 = o
+        z2 = o + n
+        call_native(fields[SLOT_D2], y, p, y[z1:z1 + n], y[z1:z1 + n], d2v)
+        energy = 0.0
+        for i in range(n):
+            a1 = 0.0
+            a2 = d2v[i]
+            for m in range(n):
+                a1 += FJ[n + i * n + m] * y[z1 + m]
+                a2 += FJ[n + i * n + m] * y[z2 + m]
+            out[z1 + i] = a1
+            out[z2 + i] = a2
+            energy += y[z1 + i] * y[z1 + i]
+        out[z2 + n] = energy
 
 
-@numba.njit(cache=True)
-def integrate(y0, T, p, ks, mono, direc, track, rtol, atol, max_steps):
-    """DOP853 over [0, T] (T ≥ 0). Returns (y(T), accepted steps, ok, max ``|x_track|``, its time)."""
+@numba.njit(_INTEGRATE, cache=True)
+def integrate(fields, n, y0, T, p, mono, direc, track, rtol, atol, max_steps):
+    """DOP853 over [0, T] (T ≥ 0) of the augmented system of a field of dimension ``n`` whose functions are at
+    the addresses ``fields`` (``SLOT_F``, ``SLOT_FJ``, ``SLOT_D2``, then one column of f_p per sensitivity).  Returns (y(T),
+    accepted steps, ok, max ``|x_track|``, its time)."""
     size = y0.shape[0]
     y = y0.copy()
     K = np.zeros((_STAGES + 1, size))
-    tmp = np.empty(size)
     ynew = np.empty(size)
-    FJ = np.empty(N + N * N)
-    Fp = np.empty(N * max(ks.shape[0], 1))
-    d2v = np.empty(N)
+    FJ = np.empty(n + n * n)
+    Fp = np.empty(n)
+    d2v = np.empty(n)
     amplitude = abs(y[track]) if track >= 0 else -1.0
     t_amplitude = 0.0
     if T == 0.0:
         return y, 0, True, amplitude, t_amplitude
-    augmented(y, p, ks, mono, direc, K[0], FJ, Fp, d2v)
+    augmented(fields, n, y, p, mono, direc, K[0], FJ, Fp, d2v)
     t = 0.0
     h = T / 50.0
     steps = 0
@@ -211,7 +179,15 @@ def integrate(y0, T, p, ks, mono, direc, track, rtol, atol, max_steps):
         last = t + h >= T
         if last:
             h = T - t
-        trial_step(y, h, p, ks, mono, direc, K, tmp, ynew, FJ, Fp, d2v)
+        # The stages of one step of size h from y (K[0] = f(y)); the last "stage" is the new point, ynew, with its
+        # derivative K[12] (one call site of ``augmented`` in the loop, which keeps the compiled loop small).
+        for s in range(1, _STAGES + 1):
+            for i in range(size):
+                acc = 0.0
+                for j in range(s):
+                    acc += _WEIGHTS[s, j] * K[j, i]
+                ynew[i] = y[i] + h * acc
+            augmented(fields, n, ynew, p, mono, direc, K[s], FJ, Fp, d2v)
         err = error_norm(y, ynew, K, h, rtol, atol)
         if err <= 1.0:
             if track >= 0:
@@ -238,3 +214,15 @@ def integrate(y0, T, p, ks, mono, direc, track, rtol, atol, max_steps):
         if h < 1e-14 * T or steps + rejected > max_steps:
             return y, steps, False, amplitude, t_amplitude
     return y, steps, True, amplitude, t_amplitude
+
+
+@numba.njit(types.void(types.int64, _vector, _vector, _vector), cache=True)
+def evaluate(address, x, p, out):
+    """Call the field's function ``void(x, p, out)`` at ``address``."""
+    call_native(address, x, p, out)
+
+
+@numba.njit(types.void(types.int64, _vector, _vector, _vector, _vector, _vector), cache=True)
+def evaluate_form(address, x, p, u, w, out):
+    """Call the field's function ``void(x, p, u, w, out)`` at ``address`` (a form such as D²f[u, w])."""
+    call_native(address, x, p, u, w, out)

@@ -3,7 +3,7 @@
 The Illinois method (regula falsi with halved weights) on ``s ∈ (0, h)``,
 the arclength from the step's start, each trial point corrected onto the
 curve on the hyperplane through the prediction ``u + s·t``.  A trial whose
-corrector fails is replaced by the bracket's midpoint, and if that fails too
+corrector fails (or carries it out of the step) is replaced by the bracket's midpoint, and if that fails too
 the location ends, not converged, with the bracket it reached: a location
 reports, it never raises.
 """
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .corrector import correct, tangent, weighted_norm
-from .errors import RECOVERABLE
+from .errors import RECOVERABLE, CorrectorFailure
 from .problem import State
 
 __all__ = ["Located", "locate"]
@@ -35,10 +35,18 @@ class Located:
     """Where in the step (arclength from its start) the point lies: events found in one step are ordered by it."""
 
 
-def _trial(problem, event, start: State, s: float, settings) -> tuple[State, float]:
-    """The point of the curve at arclength ``s`` from ``start``, corrected tightly, and the test function there."""
-    u, evaluation, _ = correct(problem, start.u + s * start.tangent, start.tangent,
-                               1e-2 * settings.newton_tolerance, 3 * settings.newton_iterations, anticipate=False)
+def _trial(problem, event, start: State, s: float, h: float, settings) -> tuple[State, float]:
+    """The point of the curve at arclength ``s`` from ``start``, corrected tightly, and the test function there.
+
+    A corrector that carries the trial farther than the step's length ``h`` has left the bracket (near a
+    singular point it can converge onto a distant part of the curve): that counts as its failure."""
+    prediction = start.u + s * start.tangent
+    u, evaluation, _ = correct(problem, prediction, start.tangent, 1e-2 * settings.newton_tolerance,
+                               3 * settings.newton_iterations, anticipate=False)
+    moved = weighted_norm(u - prediction, problem.weights)
+    if moved > h:
+        raise CorrectorFailure(f"the corrector carried the trial point {moved:.2g} away, beyond the step's length "
+                               f"{h:.2g}: it left the bracket")
     state = State(u, tangent(evaluation.jacobian, start.tangent, problem.weights), evaluation)
     return state, event.value(problem, state)
 
@@ -70,11 +78,11 @@ def locate(problem, event, start: State, end: np.ndarray, h: float, g0: float, g
         if not min(a, b) < s < max(a, b):
             s = 0.5 * (a + b)
         try:
-            state, g = _trial(problem, event, start, s, settings)
+            state, g = _trial(problem, event, start, s, h, settings)
         except RECOVERABLE:
             s = 0.5 * (a + b)
             try:
-                state, g = _trial(problem, event, start, s, settings)
+                state, g = _trial(problem, event, start, s, h, settings)
             except RECOVERABLE as err:
                 message = f"the corrector failed inside the bracket ({err})"
                 break

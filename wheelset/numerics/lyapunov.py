@@ -5,9 +5,9 @@ The exponents λ1 ≥ … ≥ λn are the growth rates of volumes spanned by tan
 Φ' = f_x Φ.  Integrating it over intervals of length τ (the compiled flow's ``monodromy``), re-orthonormalising
 by QR, Φ_j Q_j = Q_{j+1} R_j, and summing the logarithms of the diagonal of R gives them without overflow:
 
-    λ_i ≈ (1 / (N τ)) Σ_j log |(R_j)_ii|.
+    λ_i ≈ (1 / (N τ)) Σ_j log ``|(R_j)_ii|``.
 
-The sum of all n exponents is then (1/t) log |det Φ(t)| = (1/t) ∫ tr f_x dt (Liouville's formula), which a
+The sum of all n exponents is then (1/t) log ``|det Φ(t)|`` = (1/t) ∫ tr f_x dt (Liouville's formula), which a
 field with constant divergence (Lorenz's) fixes exactly: a check of the integration.
 
 ``separation_exponent`` estimates the largest exponent a second way that shares no code with the first (Benettin,

@@ -5,7 +5,8 @@ alone, ``settings.predictor``) and corrects with Newton's method
 (``corrector``).  After each accepted step the events' test functions are
 compared with the previous ones; every event that changed sign is located
 (``locate``) and the problem builds its special point.  The loop stops at
-the settings' ``bounds``, at ``max_points``, after ``stop_after`` special
+the settings' ``bounds`` (on their edge: the step that leaves the box is
+corrected onto the edge it crosses, as AUTO's boundary), at ``max_points``, after ``stop_after`` special
 points, when the curve closes, when the problem's or the caller's stop
 condition says so, or when the corrector fails with every step down to
 ``min_step``; with ``both_sides`` it then continues backwards from the first
@@ -88,6 +89,30 @@ def _step(problem, current: State, h: float, settings, side: _Side):
     return State(u, tangent(evaluation.jacobian, current.tangent, problem.weights), evaluation), iterations
 
 
+def _onto_edge(problem, current: State, new: State, settings) -> State:
+    """``new`` if it lies in the box, else the point where the step from ``current`` crosses the box's edge,
+    corrected onto it with the crossing parameter held (``new`` itself if that correction fails)."""
+    values, before = problem.free_values(new.u), problem.free_values(current.u)
+    if settings.inside(values) or not settings.inside(before):
+        return new
+    fractions = [((high if v > high else low) - b) / (v - b) if not low <= v <= high else np.inf
+                 for v, b, (low, high) in zip(values, before, settings.bounds)]
+    k = int(np.argmin(fractions))
+    low, high = settings.bounds[k]
+    position = problem.free[k]
+    predicted = current.u + fractions[k] * (new.u - current.u)
+    predicted[position] = high if values[k] > high else low
+    axis = np.zeros_like(predicted)
+    axis[position] = 1.0
+    try:
+        u, evaluation, _ = correct(problem, predicted, axis, settings.newton_tolerance, settings.newton_iterations,
+                                   anticipate=False)
+    except RECOVERABLE:
+        return new
+    u[position] = predicted[position]
+    return State(u, tangent(evaluation.jacobian, current.tangent, problem.weights), evaluation)
+
+
 def _events_found(problem, events, values, new_values, current: State, new: State, settings, side):
     """The special points of the step from ``current`` to ``new``, in the order of their arclength."""
     found = []
@@ -108,6 +133,8 @@ def _end_reason(problem, settings, side: _Side, new: State, point, stop, first_u
     where = problem.describe(new.u)
     if not settings.inside(problem.free_values(new.u)):
         return Status.LEFT_DOMAIN, f"left the domain at {where}"
+    if settings.on_edge(problem.free_values(new.u)):
+        return Status.LEFT_DOMAIN, f"reached the domain's edge at {where}"
     reason = (stop(point, side.points) if stop is not None else None) or problem.stop(point, side.points)
     if reason:
         return Status.STOPPED, reason
@@ -172,6 +199,7 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
             side.rejected += 1
             h = max(h * min(0.5, 0.8 / change), settings.min_step) if change > 1 else h / 2
             continue
+        new = _onto_edge(problem, current, new, settings)
         new_values = [event.value(problem, new) for event in events]
         found = _events_found(problem, events, values, new_values, current, new, settings, side)
         side.special += found
@@ -219,13 +247,14 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
                  progress=None) -> Branch:
     """Continue the curve of ``problem`` from two nearby points on it (``first`` → ``second``).
 
-    ``events`` default to ``problem.events()``; ``stop(point, points)`` may end a side with a message (besides
+    ``events`` (the caller's, e.g. ``events.ParameterValue``) are watched besides the problem's own
+    (``problem.events()``), never instead of them; ``stop(point, points)`` may end a side with a message (besides
     the problem's own ``stop``); ``callback(point)`` sees every accepted point; ``progress`` is an object with
     ``update(u, found)`` and ``close()`` (``progress.ProgressBar``) or None.  With ``settings.both_sides`` the
     curve is also continued backwards from ``first``, unless the first side closed.
     """
     settings = ContinuationSettings() if settings is None else settings
-    events = tuple(problem.events() if events is None else events)
+    events = tuple(problem.events()) + tuple(events or ())
     flow = getattr(problem, "flow", None)
     integrations = (flow.integrations, flow.steps) if flow is not None else (0, 0)
     try:

@@ -68,7 +68,9 @@ class ContinuationProblem:
     10. ``stop(point, points) -> str | None``: the problem's own end condition, given the new point and the
         points of this side so far; a message ends the side with status ``STOPPED``;
     11. ``describe(u)``: a short label of a position, for messages and progress;
-    12. ``describe_problem()``: a line saying what the problem is, kept by the branch.
+    12. ``describe_problem()``: a line saying what the problem is, kept by the branch;
+    13. ``free_position(parameter)``: the position in ``u`` of a free parameter given by its name or its index
+        in the parameter vector (what ``events.ParameterValue`` asks; default: none can be named).
 
     The loop uses nothing else; an event may use, besides a ``State``, only this interface and what its own
     kind of problem declares (cycle events: ``CycleProblem``).
@@ -119,6 +121,21 @@ class ContinuationProblem:
     def describe_problem(self) -> str:
         """What the problem is, in a line (rule 12)."""
         return type(self).__name__
+
+    def free_position(self, parameter) -> int:
+        """The position in ``u`` of the free parameter ``parameter`` (rule 13)."""
+        raise TypeError(f"{type(self).__name__} does not name its free parameters (rule 13, free_position): "
+                        f"cannot find parameter {parameter!r}")
+
+
+def free_position(field, indices, free, parameter) -> int:
+    """Rule 13 for a problem of ``field`` whose free parameters ``indices`` (of the parameter vector) sit at the
+    positions ``free`` of ``u``."""
+    index = field.parameter_index(parameter)
+    if index not in indices:
+        raise ValueError(f"parameter {field.parameter_names[index]!r} is not free here; the free parameters are "
+                         f"{[field.parameter_names[i] for i in indices]}")
+    return free[list(indices).index(index)]
 
 
 class CycleProblem(Protocol):

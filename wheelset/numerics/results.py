@@ -212,6 +212,16 @@ class Branch:
         """The special points of that kind, in order along the branch."""
         return [s for s in self.special if s.kind is kind]
 
+    def column(self, name: str, special: bool = False) -> np.ndarray:
+        """One value per point as an array, by the points' field or property ``name`` (``"parameter"``,
+        ``"period"``, ``"amplitude"``, ``"stable"``, ``"multipliers"``, …; a wheelset branch's ``"speed_kmh"``), of
+        the special points with ``special``: ``branch.column("period")`` for ``[p.period for p in branch.points]``."""
+        rows = self.special if special else self.points
+        if rows and not hasattr(rows[0], name):
+            names = [f.name for f in fields(rows[0])]
+            raise AttributeError(f"the points have no column {name!r}; their fields are {names}")
+        return np.array([getattr(row, name) for row in rows])
+
     def pieces(self, kind: Kind) -> list[list]:
         """The points cut at each special point of ``kind`` (e.g. the stable and unstable parts between folds)."""
         cuts = [0] + [s.index for s in self.of_kind(kind)] + [len(self.points)]

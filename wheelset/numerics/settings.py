@@ -86,6 +86,10 @@ class ContinuationSettings:
             raise ValueError(f"unknown continuation settings {sorted(unknown)}")
         return replace(self, **changes)
 
+    def on_edge(self, values) -> bool:
+        """True if some free parameter of ``values`` sits on its bound (never, without bounds)."""
+        return self.bounds is not None and any(v in (low, high) for v, (low, high) in zip(values, self.bounds))
+
     def inside(self, values) -> bool:
         """True if the free parameters' ``values`` lie in ``bounds`` (always, without bounds)."""
         if self.bounds is None:

@@ -246,13 +246,14 @@ class Shooting:
         points = self.initial_points(x0, period, p)
         reference = points[0].copy()
         scale = max(np.abs(points).max(), 1e-300)
-        history = []
+        history, steps = [], []
         for _ in range(max_iterations):
             residual, jacobian, runs = self.system(points, period, p, (), reference)
             history.append(float(np.linalg.norm(residual)))
             step = np.linalg.lstsq(jacobian, -residual, rcond=None)[0]
             points = points + step[:-1].reshape(points.shape)
             period = period + step[-1]
+            steps.append(float(np.linalg.norm(step[:-1])))
             if not np.isfinite(period) or period <= 0:
                 raise ShootingError(f"Newton drove the period to {period:g}; residual norms "
                                     f"{['%.2e' % r for r in history]}")
@@ -261,5 +262,12 @@ class Shooting:
                     raise ShootingError(f"Newton converged to an equilibrium at {points[0]}, not to a cycle; "
                                         "start from a larger or better-placed guess")
                 return self.orbit(points, period, p)
+        if min(history) <= 1e-12 * scale:
+            raise ShootingError(
+                f"Newton's steps did not shrink below {tol:g} of the state's size ({scale:.3g}) in {max_iterations} "
+                f"iterations at parameters {p}, while the residual reached rounding level (smallest "
+                f"{min(history):.2e}; last steps {['%.2e' % d for d in steps[-3:]]}): the equations are nearly "
+                "singular, not unsolved. At a fixed parameter a cycle is ill-determined near a Hopf point or a "
+                "fold of cycles: start farther from it (a larger amplitude) or continue with the parameter free")
         raise ShootingError(f"no convergence in {max_iterations} Newton steps at parameters {p}; "
                             f"residual norms {['%.2e' % r for r in history]}")

@@ -2,8 +2,9 @@
 
 A tensor ``D^k f(x)`` has shape ``(n,) + (n,)*k`` and is symmetric in its last
 k indices, so only the entries with sorted index tuples are distinct
-(``derivative_keys``); each is differentiated once (``unique_derivatives``)
-and scattered to the rest (``scatter_indices``).  The multilinear forms of the
+(``derivative_keys``); each is differentiated once
+(``SymbolicVectorField.derivative_expressions``) and scattered to the rest
+(``scatter_indices``).  The multilinear forms of the
 paper's eqs.(11)–(12) are contractions, ``B(u, v) = D²f(x)[u, v]``.
 """
 from __future__ import annotations
@@ -12,7 +13,6 @@ import itertools
 import string
 
 import numpy as np
-import sympy as sp
 
 
 def contract(tensor: np.ndarray, *vectors: np.ndarray) -> np.ndarray:
@@ -33,31 +33,8 @@ def derivative_keys(n: int, order: int) -> list[tuple[int, ...]]:
     return list(itertools.combinations_with_replacement(range(n), order))
 
 
-def unique_derivatives(expressions, state, order: int):
-    """The distinct ``order``-th partial derivatives: (sorted index tuples, their n components each)."""
-    n = len(state)
-    keys = derivative_keys(n, order)
-    return keys, [[sp.diff(expressions[i], *[state[j] for j in idx]) for i in range(n)] for idx in keys]
-
-
 def scatter_indices(n: int, order: int, keys) -> list[tuple[tuple[int, ...], int]]:
     """For every index tuple of a symmetric tensor, the position of its sorted tuple in ``keys``."""
     position = {key: k for k, key in enumerate(keys)}
     return [(idx, position[tuple(sorted(idx))]) for idx in itertools.product(range(n), repeat=order)]
 
-
-def symmetric_tensor_function(expressions, state, parameters, order: int):
-    """``(x, p) ↦ D^order f(x, p)`` by lambdify (each symmetric entry differentiated once)."""
-    n = len(state)
-    keys, derivatives = unique_derivatives(expressions, state, order)
-    compiled = sp.lambdify((state, parameters), derivatives, modules="numpy", cse=True)
-    scatter = scatter_indices(n, order, keys)
-
-    def evaluate(x, p):
-        values = np.asarray(compiled(x, p), dtype=float)
-        tensor = np.empty((n,) * (order + 1))
-        for idx, k in scatter:
-            tensor[(slice(None),) + idx] = values[k]
-        return tensor
-
-    return evaluate

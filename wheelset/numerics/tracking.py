@@ -51,6 +51,7 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     ``shrink``); ``events`` are watched besides the curve's own (e.g. ``events.ParameterValue``); ``callback``
     and ``progress`` go to the loop.
     """
+    free = tuple(flow.field.parameter_index(i) for i in free)
     settings = (settings or DEFAULT_SETTINGS).replace(bounds=tuple(bounds), both_sides=True)
     segments = len(orbit.points) if segments is None else segments
     problem = curve(Shooting(flow, segments), orbit.parameters, free, scales or CurveScales.of(orbit, free, bounds),
@@ -66,7 +67,7 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     except RECOVERABLE as err:
         raise StartError(f"could not start the {problem.kind} curve at "
                          f"{problem.describe(problem.pack(orbit, extra))}: {err}") from err
-    branch = continuation(problem, start, second, settings, events=problem.events() + tuple(events),
+    branch = continuation(problem, start, second, settings, events=events,
                           callback=callback, progress=progress)
     branch.special = merge_turning_points(branch.special)
     return branch

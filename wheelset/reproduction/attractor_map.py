@@ -34,7 +34,6 @@ from importlib import resources
 import numpy as np
 
 from .. import conicity
-from .. import model as wheelset_model
 from ..model import WheelsetModel
 from ..numerics import codegen, simulation
 from ..numerics.simulation import period_on_section

@@ -9,7 +9,8 @@ orbit diagrams against the continuation, and the period-doubling cascade (the pa
   and ``epsilon_curves``, the flip and fold curves in the plane (v, ε);
 * ``orbit_diagrams``: the two stepped orbit diagrams of the page (eq.(27) across the bubble, type B across the
   cascade), computed side by side; ``reached`` names the continuation's cycle each settled step is;
-* ``cascade``: the flips of the period-doubling cascade of type B's asymmetric cycles.
+* ``cascade``: the flips of the period-doubling cascade of type B's asymmetric cycles; ``periodic_window``, a
+  window of periodic motion above it, confirmed by shooting (``shoot_settled``).
 """
 from __future__ import annotations
 
@@ -24,14 +25,15 @@ from ..continuation import continue_cycles, period_doubling_cascade, switch_at_p
     switch_at_symmetry_breaking
 from ..model import WheelsetModel
 from ..numerics import ContinuationSettings, Kind, lyapunov_exponents, poincare_section
+from ..numerics.errors import RECOVERABLE
 from ..numerics.sweeps import forked_map
 from ..units import MM_PER_M
 from . import numbers
-from .orbit_diagram import section_values, stable_cycles_at, unexplained
+from .orbit_diagram import period, section_values, stable_cycles_at, unexplained
 
 __all__ = ["EQ27_DOWN_AND_UP", "EVEN_SPAN_KMH", "Leaving", "NEAR_SPECIAL_KMH", "blend_model", "branch_section_values", "cascade",
            "distance_from_critical", "epsilon_curves", "epsilon_routes", "even_model", "orbit_diagrams",
-           "period_two_branch", "pitchforks", "spectra_on_the_branch", "Reached", "reached", "settled_steps", "symmetric_branch"]
+           "period_two_branch", "periodic_window", "Window", "pitchforks", "spectra_on_the_branch", "Reached", "reached", "settled_steps", "symmetric_branch"]
 
 EVEN_SPAN_KMH = (60.0, 250.0)
 """The speeds over which type B's cycles are followed."""
@@ -261,6 +263,43 @@ def shoot_settled(model, y0: float, speed_kmh: float, returns: int, settle: floa
     down = np.flatnonzero((velocity[:-1] > 0) & (velocity[1:] <= 0))
     times = run.t[down] - velocity[down] * (run.t[down + 1] - run.t[down]) / (velocity[down + 1] - velocity[down])
     return Shooting(model.flow, segments=returns).correct(run.y[:, down[0]], times[returns] - times[0], p)
+
+
+@dataclass(frozen=True)
+class Window:
+    """A speed where a release settles on a stable cycle of ``returns`` maxima, and the speeds passed over."""
+
+    speed_kmh: float
+    orbit: object
+    """The cycle, corrected by shooting (a ``PeriodicOrbit``)."""
+    refused: dict
+    """Speeds whose maxima counted ``returns`` but where shooting found no stable cycle, with the reason."""
+
+
+def periodic_window(model, y0: float, maxima: dict, returns: int, tolerance_mm: float = 1e-4) -> Window:
+    """The first speed of ``maxima`` (speed → the maxima of y, mm, of a release from ``y0`` after its transient)
+    where they count ``returns`` distinct values and shooting (``shoot_settled``) confirms a stable cycle of
+    ``returns`` maxima, which are the simulation's to ``tolerance_mm``.  Eight values that count three can also
+    be a chaotic transient passing near an unstable cycle, and where they do depends on rounding: the count
+    proposes, shooting decides."""
+    refused = {}
+    for speed, values in maxima.items():
+        if period(values) != returns:
+            continue
+        try:
+            orbit = shoot_settled(model, y0, speed, returns)
+        except RECOVERABLE as error:
+            refused[speed] = f"shooting did not converge ({error})"
+            continue
+        if not orbit.stable:
+            refused[speed] = "the cycle shooting found is unstable"
+        elif not np.allclose(np.sort(section_values(model, orbit, returns)), np.sort(values[-returns:]),
+                             atol=tolerance_mm):
+            refused[speed] = "the cycle shooting found is not the simulation's"
+        else:
+            return Window(speed, orbit, refused)
+    raise ValueError(f"no speed of {sorted(maxima)} km/h holds a stable cycle of {returns} maxima "
+                     f"(refused: {refused})")
 
 
 def settled_equilibrium(model, y0: float, speed_kmh: float, settle: float = 20.0):
