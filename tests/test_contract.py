@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics import (ContinuationProblem, ContinuationSettings, Evaluation, Event, Kind, Predictor,
-                               Status, SymbolicVectorField, continuation, hopf_point_at)
+from wheelset.numerics import (ContinuationProblem, ContinuationSettings, ContractError, Evaluation, Event, Kind,
+                               Predictor, Status, SymbolicVectorField, UserKind, continuation, hopf_point_at)
 
 
 @dataclass(frozen=True)
@@ -157,3 +157,81 @@ def test_the_natural_predictor_fails_at_the_fold():
     # It gives up where the branch's slope dx/dβ1 = 1/(1 − 2x) reaches NATURAL_SLOPE_LIMIT = 10, at x = 0.45.
     assert 0.24 < branch.points[-1].beta1 < 0.25 and 0.44 < branch.points[-1].x < 0.46
     assert [s.kind for s in branch.special] == [Kind.H]
+
+
+class XCrossesZero(Event):
+    """A user's own kind of point: x = 0."""
+
+    kind = UserKind("X0", "x crosses zero")
+
+    def value(self, problem, state):
+        return float(state.u[0])
+
+
+def test_a_users_event_brings_its_own_kind():
+    problem = BogdanovTakensEquilibria(-1.0)
+    branch = continuation(problem, problem.at(-0.5), problem.at(-0.49), settings(), events=(XCrossesZero(),))
+    kinds = [s.kind for s in branch.special]
+    assert kinds.count(UserKind("X0")) == 1 and Kind.H in kinds and Kind.LP in kinds  # added, not instead
+    assert str(XCrossesZero.kind) == "X0"
+    with pytest.raises(ValueError, match="Kind.LP"):
+        UserKind("LP")
+
+
+class WrongJacobian(BogdanovTakensEquilibria):
+    def evaluate(self, u):
+        evaluation = super().evaluate(u)
+        return Evaluation(evaluation.u, evaluation.residual, evaluation.jacobian[:, :2], evaluation.data)
+
+
+class NoWeights(BogdanovTakensEquilibria):
+    weights = None
+
+
+class NoSpecialPoint(ContinuationProblem):
+    weights, free = np.ones(3), (2,)
+    evaluate, point, at = BogdanovTakensEquilibria.evaluate, BogdanovTakensEquilibria.point, BogdanovTakensEquilibria.at
+    beta2 = -1.0
+
+
+class SpecialAsDict(BogdanovTakensEquilibria):
+    def special_point(self, located, kind, coefficients, message):
+        return {"x": float(located.state.u[0]), "kind": kind}
+
+
+@dataclass(frozen=True)
+class Unindexed:
+    x: float
+    kind: object
+
+
+class SpecialWithoutIndex(BogdanovTakensEquilibria):
+    def special_point(self, located, kind, coefficients, message):
+        return Unindexed(float(located.state.u[0]), kind)
+
+
+class KindAsString(Event):
+    kind = "LP"
+
+    def value(self, problem, state):
+        return 0.0
+
+
+@pytest.mark.parametrize("problem, rule, text", [
+    (WrongJacobian(-1.0), 3, r"the Jacobian has shape \(2, 2\); it must be \(2, 3\)"),
+    (NoWeights(-1.0), 1, "no weights"),
+    (NoSpecialPoint(), 5, r"no method special_point\(\)"),
+    (SpecialAsDict(-1.0), 5, "returned a dict, not a dataclass"),
+    (SpecialWithoutIndex(-1.0), 5, "has no field index"),
+])
+def test_a_broken_rule_is_named(problem, rule, text):
+    with pytest.raises(ContractError, match=f"breaks rule {rule} of its contract: .*{text}"):
+        continuation(problem, problem.at(-0.5), problem.at(-0.49), settings())
+
+
+def test_an_event_without_a_kind_and_a_box_of_the_wrong_size_are_named():
+    problem = BogdanovTakensEquilibria(-1.0)
+    with pytest.raises(ContractError, match="event KindAsString breaks rule 1 .* a Kind or a UserKind, got 'LP'"):
+        continuation(problem, problem.at(-0.5), problem.at(-0.49), settings(), events=(KindAsString(),))
+    with pytest.raises(ContractError, match="bounds give 2 pairs for the 1 free parameters"):
+        continuation(problem, problem.at(-0.5), problem.at(-0.49), settings(bounds=((-1, 1), (0, 1))))

@@ -6,7 +6,8 @@ import sympy as sp
 from wheelset.continuation import continue_cycles, cycle_at
 from wheelset.numerics import (ContinuationSettings, CorrectorFailure, Flow, IntegrationError, Kind,
                                PeriodicOrbitProblem, Scales, Shooting, ShootingError, Status, SymbolicVectorField,
-                               continuation, cycles, examples, from_hopf, from_orbits, locate_hopf, switch_at_flip)
+                               branch_from, continuation, cycles, examples, from_hopf, from_orbits, locate_hopf,
+                               switch_at_flip)
 
 x, y, z, mu = sp.symbols("x y z mu")
 
@@ -367,6 +368,26 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
     for point in periodic:
         assert point.period == pytest.approx(4 * np.pi, rel=1e-8)
         assert point.amplitude == pytest.approx(np.sqrt(-point.parameter / c), rel=1e-6)
+
+
+def test_a_restart_at_the_flip_reuses_what_the_branch_knows(flip_system):
+    """``branch_from(branch, pd)``: the same period-2 cycles as the explicit switch, nothing re-supplied."""
+    flow, c = flip_system
+    shooting = Shooting(flow, segments=2)
+    first = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.05])
+    second = shooting.correct([1.01, 0, 0], 2 * np.pi, [-0.04])
+    problem = PeriodicOrbitProblem(shooting, [-0.05], "mu", Scales(0.1, 2 * np.pi, 0.1), amplitude_component=2,
+                                   coefficients=False)
+    branch = from_orbits(problem, first, second, ContinuationSettings(bounds=((-0.1, 0.1),)))
+    (pd,) = branch.of_kind(Kind.PD)
+    doubled = branch_from(branch, pd, ContinuationSettings(max_points=30, bounds=((-0.05, 0.01),)), amplitude=0.02)
+    periodic = [p for p in doubled.points[1:] if p.parameter < -1e-3]
+    assert len(periodic) >= 5
+    for point in periodic:
+        assert point.period == pytest.approx(4 * np.pi, rel=1e-8)
+        assert point.amplitude == pytest.approx(np.sqrt(-point.parameter / c), rel=1e-6)
+    with pytest.raises(ValueError, match="not a special point of this branch"):
+        branch_from(doubled, pd)
 
 
 TYPE_B_ROUTE = [Kind.LPC, Kind.LPC, Kind.SBP, Kind.SBP, Kind.LPC, Kind.LPC, Kind.SBP, Kind.SBP, Kind.LPC]

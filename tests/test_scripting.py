@@ -53,3 +53,10 @@ def test_columns_and_the_box_s_edge(branch):
     with pytest.raises(AttributeError, match="no column 'speed'"):
         branch.column("speed")
     assert branch.status is Status.LEFT_DOMAIN and mus[-1] == 0.5 and "edge" in branch.message
+
+
+def test_a_branch_pickles_without_its_source(branch):
+    import pickle
+    assert branch.source is not None  # what branch_from and curve_from reuse, in this process
+    copy = pickle.loads(pickle.dumps(branch))
+    assert copy.source is None and len(copy.points) == len(branch.points)

@@ -15,16 +15,15 @@ import sympy as sp
 from scipy.optimize import brentq
 
 from wheelset import numerics
-from wheelset.numerics import (ContinuationSettings, FlipCurveProblem, Flow, Kind, ParameterValue,
-                               PeriodicOrbitProblem, Shooting, Status, SymbolicVectorField, follow_equilibrium,
-                               from_hopf, locate_hopf, simulate, track)
+from wheelset.numerics import (ContinuationSettings, Flow, Kind, ParameterValue, PeriodicOrbitProblem, Shooting,
+                               Status, SymbolicVectorField, curve_from, follow_equilibrium, from_hopf, locate_hopf,
+                               simulate)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import auto07p  # noqa: E402
 
-USED = ["ContinuationSettings", "FlipCurveProblem", "Flow", "Kind", "ParameterValue", "PeriodicOrbitProblem",
-        "Shooting", "Status", "SymbolicVectorField", "follow_equilibrium", "from_hopf", "locate_hopf", "simulate",
-        "track"]
+USED = ["ContinuationSettings", "Flow", "Kind", "ParameterValue", "PeriodicOrbitProblem", "Shooting", "Status",
+        "SymbolicVectorField", "curve_from", "follow_equilibrium", "from_hopf", "locate_hopf", "simulate"]
 x, y, z, a, b, c = sp.symbols("x y z a b c")
 B, C = 2.0, 4.0
 CROSSINGS = (3.5, 5.0)
@@ -60,7 +59,7 @@ def route():
     branch = from_hopf(problem, hopf, ContinuationSettings(bounds=((0.05, 0.45),)))
     (pd,) = branch.of_kind(Kind.PD)
     events = tuple(ParameterValue("c", value) for value in CROSSINGS)
-    curve = track(FlipCurveProblem, flow, pd.orbit, ("a", "c"), ((0.05, 0.6), (3.0, 6.0)), events=events)
+    curve = curve_from(branch, pd, ("a", "c"), ((0.05, 0.6), (3.0, 6.0)), events=events)
     return field, flow, hopf, branch, pd, curve
 
 

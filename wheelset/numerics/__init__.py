@@ -12,6 +12,8 @@ The public names, by layer (each module's docstring says the equation or method 
   (``cycles``), branch switching at flips and pitchforks (``switching``);
 * curves of bifurcations of cycles: ``FoldCurveProblem``, ``FlipCurveProblem`` (``curves``),
   ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``);
+* restarts from a branch's special point, reusing what the branch knows: ``branch_from``, ``curve_from``
+  (``restart``);
 * equilibria: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``); normal forms
   (``normal_form``, ``periodic_normal_form``);
 * time simulation, by an independent integrator: ``simulate``, ``stepped_ramp``, ``poincare_section``, ``period_on_section``
@@ -26,18 +28,19 @@ The public names, by layer (each module's docstring says the equation or method 
 from .curves import CurveScales, FlipCurveProblem, FoldCurveProblem
 from .cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, from_orbits
 from .switching import switch_at_flip, switch_at_symmetry_breaking
-from .errors import (ConvergenceError, CorrectorFailure, IntegrationError, NormalFormError, NotSimpleHopfError,
+from .errors import (ContractError, ConvergenceError, CorrectorFailure, IntegrationError, NormalFormError, NotSimpleHopfError,
                      NumericsError, ShootingError, StartError, UnsafeCacheError)
 from .events import Event, ParameterValue
 from .field import SymbolicVectorField, VectorField
 from .flow import Flow
 from .hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
-from .kinds import Kind
+from .kinds import Kind, UserKind
 from .chaos import ChaosEvidence, chaos_evidence
 from .lyapunov import LyapunovSpectrum, lyapunov_exponents, separation_exponent
 from .palc import continuation
 from .problem import ContinuationProblem, Evaluation, State
 from .progress import ProgressBar
+from .restart import branch_from, curve_from
 from .results import Branch, Counts, CurvePoint, CyclePoint, SpecialCurvePoint, SpecialCycle, Status
 from .settings import ContinuationSettings, Predictor
 from .shooting import PeriodicOrbit, Shooting
@@ -46,11 +49,11 @@ from .sweeps import Grid, PointStatus, SweepResult, sweep
 from .torus import TorusCurveProblem
 from .tracking import track
 
-__all__ = ["Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ConvergenceError", "CorrectorFailure", "Counts",
+__all__ = ["Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ContractError", "ConvergenceError", "CorrectorFailure", "Counts",
            "CurvePoint", "CurveScales", "CyclePoint", "Evaluation", "Event", "FlipCurveProblem", "Flow",
            "FoldCurveProblem", "Grid", "HopfPoint", "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError",
            "NumericsError", "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError", "State",
-           "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "VectorField", "continuation",
-           "chaos_evidence", "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
+           "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError", "UserKind", "VectorField", "continuation",
+           "branch_from", "chaos_evidence", "curve_from", "cycle_at", "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
            "period_on_section", "poincare_section", "separation_exponent", "simulate", "stepped_ramp", "sweep", "switch_at_flip", "switch_at_symmetry_breaking", "track"]

@@ -10,6 +10,8 @@ import numbers
 
 import numpy as np
 
+__all__ = ["index", "interval", "non_negative", "positive", "real", "vector", "whole"]
+
 
 def _unit(unit: str) -> str:
     return f" of {unit}" if unit else ""

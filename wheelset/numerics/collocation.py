@@ -26,6 +26,8 @@ from .tensors import contract
 from .flow import Flow
 from .shooting import PeriodicOrbit
 
+__all__ = ["CollocatedCycle", "Mesh", "apply", "lagrange_matrices", "newton_cotes_weights"]
+
 
 def lagrange_matrices(ncol: int):
     """``(values, derivatives)`` of the Lagrange basis on the nodes k/ncol at the Gauss points on [0, 1].

@@ -269,6 +269,10 @@ class CurveProblem(ContinuationProblem):
             return np.zeros((self.m, self.n))
         return v[:self.n * self.m].reshape(self.m, self.n).copy()
 
+    def initial_extra(self, orbit: PeriodicOrbit) -> float | None:
+        """The extra unknown's value at ``orbit``, for a curve that has one (``extra``); None here."""
+        return None
+
     def start(self, orbit: PeriodicOrbit, extra: float | None = None) -> Evaluation:
         """Initial anchor and borders (from the singular vectors of ``operator_at``) at ``orbit``; the evaluation."""
         self.reference = orbit.state.copy()
@@ -321,6 +325,10 @@ class CurveProblem(ContinuationProblem):
         if self.label is not None:
             return self.label(u)
         return ", ".join(f"{x:.6g}" for x in self.free_values(u))
+
+    def work(self) -> tuple[int, int]:
+        """The flow's integrations and steps so far (rule 14)."""
+        return self.flow.integrations, self.flow.steps
 
     def free_position(self, parameter) -> int:
         """Where the free parameter ``parameter`` (name or index) sits in ``u`` (rule 13)."""

@@ -125,6 +125,7 @@ class PeriodicOrbitProblem(ContinuationProblem):
         n, m = shooting.dim, shooting.segments
         self.size = n * m + 1
         self.free = (self.size,)
+        self.scales = scales
         self.weights = scales.weights(n, m)
         self.state_scale = np.sqrt(1 / self.weights[:n])
         self.amplitude_component = int(amplitude_component)
@@ -242,6 +243,10 @@ class PeriodicOrbitProblem(ContinuationProblem):
         return (f"{kind} of a {self.shooting.dim}-dimensional field by {self.shooting.segments}-segment shooting, "
                 f"parameter {self.flow.field.parameter_names[self.parameter_index]} free")
 
+    def work(self) -> tuple[int, int]:
+        """The flow's integrations and steps so far (rule 14)."""
+        return self.flow.integrations, self.flow.steps
+
     def free_position(self, parameter) -> int:
         """Where the free parameter ``parameter`` (name or index) sits in ``u`` (rule 13)."""
         return free_position(self.flow.field, (self.parameter_index,), self.free, parameter)
@@ -274,7 +279,7 @@ class PeriodicOrbitProblem(ContinuationProblem):
         The normal form predicts it (``p − p_H ≈ −Re c1 |z|² / d1``, period ``2π / (ω + Im c1 |z|²)``); Newton
         corrects it on the hyperplane through the prediction normal to its offset from the Hopf point, with the
         parameter and the period free.  At a fixed parameter the correction is ill-posed near the Hopf point
-        (the cycle's radial multiplier is 1 − O(|c1| |z|²)); with the parameter free it is regular.
+        (the cycle's radial multiplier is ``1 − O(|c1| |z|²)``); with the parameter free it is regular.
         """
         q, component = hopf.normal_form.q, self.amplitude_component
         z = size / (2 * abs(q[component]))

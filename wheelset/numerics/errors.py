@@ -21,6 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = ["CacheError", "ContractError", "ConvergenceError", "CorrectorFailure", "IntegrationError",
+           "NoCrossingError", "NormalFormError", "NotSimpleHopfError", "NumericsError", "RECOVERABLE",
+           "ShootingError", "StartError", "UnsafeCacheError"]
+
 
 class NumericsError(Exception):
     """Base class of every error the generic layer raises on purpose."""
@@ -60,6 +64,11 @@ class NoCrossingError(NumericsError, ValueError):
     def __init__(self, message: str, values):
         super().__init__(message)
         self.values = values
+
+
+class ContractError(NumericsError, TypeError):
+    """A problem or an event that breaks a numbered rule of its contract (``problem.ContinuationProblem``,
+    ``events.Event``); the message names the rule."""
 
 
 class CacheError(NumericsError):

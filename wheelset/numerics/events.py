@@ -56,7 +56,7 @@ CRITICAL_TOLERANCE = 1e-6
 class Event:
     """A test function along a curve, and what a zero of it is.  A subclass provides
 
-    1. ``kind``: the ``Kind`` of the points it locates;
+    1. ``kind``: the ``Kind`` of the points it locates (a ``kinds.UserKind`` for a kind of the user's own);
     2. ``value(problem, state) -> float``: the test function at a ``problem.State`` (an accepted point or a
        trial point of a location), continuous along the curve, zero exactly at the special points; NaN where
        it is undefined (then no crossing is seen);

@@ -20,12 +20,12 @@
   by quadrature (κ = 1) or in closed form (κ = 0), and for κ = 0 the imperfect pitchfork (ε ≠ 0) in closed form.
 * ``half_twist``: around the unit circle of (x, y), a plane that turns by half a revolution per revolution,
   growing at ``rate`` with a cubic term ``c`` (and a quintic ``−e u⁵``): the multiplier −e^{2π·rate}; rate = μ
-  gives a flip at μ = 0 whose map coefficient is c_map = −2πc and whose normal form (∫₀¹|v|²dτ = 1) has c
+  gives a flip at μ = 0 whose map coefficient is c_map = −2πc and whose normal form (``∫₀¹|v|²dτ = 1``) has c
   itself; the period-2 cycles have amplitude u with μ + cu² − eu⁴ = 0, so for c > 0 and e > 0 the flip is
   subcritical, and the period-2 cycles turn back at a fold at μ = −c²/(4e), where large stable ones begin;
 * ``exact_torus``: around the same circle, a transverse plane in which z = (ρ − 1) + iZ obeys
-  ż = (μ + iν)z + c|z|²z: the circle is a cycle with the multipliers e^{2π(μ ± iν)}, a Neimark–Sacker (torus)
-  bifurcation at μ = 0 with the angle 2πν, and for c < 0 and μ > 0 a stable invariant torus |z| = √(−μ/c), which
+  ``ż = (μ + iν)z + c|z|²z``: the circle is a cycle with the multipliers e^{2π(μ ± iν)}, a Neimark–Sacker (torus)
+  bifurcation at μ = 0 with the angle 2πν, and for c < 0 and μ > 0 a stable invariant torus ``|z| = √(−μ/c)``, which
   cuts the section θ = 0 in a circle.
 """
 from __future__ import annotations
@@ -38,6 +38,9 @@ import sympy as sp
 from scipy.integrate import simpson
 
 from .field import SymbolicVectorField
+
+__all__ = ["MONOMIALS", "ToyHunting", "Z2Pitchfork", "exact_cusp", "exact_flip", "exact_fold", "exact_torus",
+           "half_twist", "lorenz", "planar_hopf", "stuart_landau"]
 
 x, y, z = sp.symbols("x y z")
 
@@ -204,7 +207,7 @@ class Z2Pitchfork:
       form), so the imperfection is checked at κ = 0.
     * κ = 0: z is constant on every cycle, a root of μz − z³ + ε = 0 (``imperfect_z``).  At ε = 0 the pitchfork
       z = ±√μ; at ε ≠ 0 the connected branch (z of ε's sign) has no special point, and the other pair is born
-      at a fold at μ = 3(|ε|/2)^{2/3}, z = −sign(ε)(|ε|/2)^{1/3} (``imperfect_fold``).
+      at a fold at ``μ = 3(|ε|/2)^{2/3}``, ``z = −sign(ε)(|ε|/2)^{1/3}`` (``imperfect_fold``).
     """
 
     kappa: float = 1.0

@@ -152,6 +152,12 @@ class SymbolicVectorField(VectorField):
             self._compiled = codegen.compile_field(self)
         return self._compiled
 
+    @property
+    def expressions_key(self) -> str:
+        """A hash of the field's expressions, symbols and parameters: what its compiled code is keyed by, and what
+        a stored result computed from the field may be keyed by."""
+        return codegen.expressions_key(self)
+
     @cached_property
     def jacobian_expressions(self) -> sp.Matrix:
         """The symbolic Jacobian ``D_x f`` (differentiated once, for every part of the code that needs it)."""

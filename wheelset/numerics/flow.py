@@ -38,7 +38,7 @@ class FlowResult:
     z2: np.ndarray | None
     """Second variation along ``direction``: φ_xx[v, v]."""
     energy: float | None
-    """∫₀ᵀ ``|φ_x v|``² dt."""
+    """``∫₀ᵀ |φ_x v|² dt``."""
     steps: int
     """Accepted steps of the integrator."""
     peak: float | None

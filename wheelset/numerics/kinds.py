@@ -5,9 +5,10 @@ symmetry-breaking pitchfork); the registry of the paper's numbers keeps its own 
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from enum import Enum
 
-__all__ = ["Kind"]
+__all__ = ["Kind", "UserKind", "is_kind"]
 
 
 class Kind(Enum):
@@ -40,3 +41,26 @@ class Kind(Enum):
 
     def __repr__(self) -> str:
         return f"Kind.{self.name}"
+
+
+@dataclass(frozen=True)
+class UserKind:
+    """A kind of special point a user's event brings (``Kind`` lists the library's): ``UserKind("ZC", "a zero
+    crossing of x")``; compared by its label."""
+
+    label: str
+    description: str = field(default="", compare=False)
+
+    def __post_init__(self):
+        if not isinstance(self.label, str) or not self.label:
+            raise ValueError(f"a kind's label must be a non-empty string, got {self.label!r}")
+        if self.label in Kind.__members__:
+            raise ValueError(f"{self.label!r} is the library's Kind.{self.label}: use that")
+
+    def __str__(self) -> str:
+        return self.label
+
+
+def is_kind(kind) -> bool:
+    """True for a ``Kind`` or a ``UserKind``."""
+    return isinstance(kind, (Kind, UserKind))

@@ -35,6 +35,8 @@ from .collocation import CollocatedCycle, Mesh, apply
 from .flow import Flow
 from .shooting import PeriodicOrbit
 
+__all__ = ["PeriodDoublingAsMatcont", "cusp", "fold", "period_doubling"]
+
 
 def _bordered(matrix: np.ndarray, column: np.ndarray, row: np.ndarray) -> np.ndarray:
     size = matrix.shape[0]

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .contract import check_special_point, check_start
 from .corrector import correct, tangent, weighted_norm
 from .errors import RECOVERABLE, CorrectorFailure
 from .locate import locate
@@ -123,7 +124,9 @@ def _events_found(problem, events, values, new_values, current: State, new: Stat
             located = locate(problem, event, current, new.u, reach, before, after, settings)
             side.locations += 1
             coefficients, message = event.coefficients_reported(problem, located)
-            point = event.annotate(problem.special_point(located, event.kind, coefficients, message))
+            point = problem.special_point(located, event.kind, coefficients, message)
+            check_special_point(problem, point)
+            point = event.annotate(point)
             found.append((located.position, replace(point, index=len(side.points))))
     return [point for _, point in sorted(found, key=lambda item: item[0])]
 
@@ -255,8 +258,8 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
     """
     settings = ContinuationSettings() if settings is None else settings
     events = tuple(problem.events()) + tuple(events or ())
-    flow = getattr(problem, "flow", None)
-    integrations = (flow.integrations, flow.steps) if flow is not None else (0, 0)
+    check_start(problem, first, second, events, settings)
+    work = problem.work()
     try:
         ahead, status, message = _one_side(problem, first, second, settings, events, stop, callback, progress)
         if settings.both_sides and status is not Status.CLOSED:
@@ -270,7 +273,7 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
     finally:
         if progress is not None:
             progress.close()
-    if flow is not None:
-        branch.counts = replace(branch.counts, integrations=flow.integrations - integrations[0],
-                                integration_steps=flow.steps - integrations[1])
+    done = problem.work()
+    branch.counts = replace(branch.counts, integrations=done[0] - work[0], integration_steps=done[1] - work[1])
+    branch.source = problem
     return branch

@@ -70,7 +70,9 @@ class ContinuationProblem:
     11. ``describe(u)``: a short label of a position, for messages and progress;
     12. ``describe_problem()``: a line saying what the problem is, kept by the branch;
     13. ``free_position(parameter)``: the position in ``u`` of a free parameter given by its name or its index
-        in the parameter vector (what ``events.ParameterValue`` asks; default: none can be named).
+        in the parameter vector (what ``events.ParameterValue`` asks; default: none can be named);
+    14. ``work()``: counters of the problem's own work so far, ``(integrations, integration steps)``, which the
+        branch's ``Counts`` report as differences (default ``(0, 0)``).
 
     The loop uses nothing else; an event may use, besides a ``State``, only this interface and what its own
     kind of problem declares (cycle events: ``CycleProblem``).
@@ -121,6 +123,10 @@ class ContinuationProblem:
     def describe_problem(self) -> str:
         """What the problem is, in a line (rule 12)."""
         return type(self).__name__
+
+    def work(self) -> tuple[int, int]:
+        """``(integrations, integration steps)`` so far (rule 14)."""
+        return 0, 0
 
     def free_position(self, parameter) -> int:
         """The position in ``u`` of the free parameter ``parameter`` (rule 13)."""

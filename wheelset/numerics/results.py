@@ -13,11 +13,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
 from enum import Enum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .kinds import Kind
-from .shooting import PeriodicOrbit
+
+if TYPE_CHECKING:
+    from .shooting import PeriodicOrbit
 
 __all__ = ["Branch", "Counts", "CurvePoint", "CyclePoint", "End", "Special", "SpecialCurvePoint", "SpecialCycle",
            "Status", "recast"]
@@ -202,6 +205,8 @@ class Branch:
     counts: Counts = field(default_factory=Counts)
     ends: tuple = ()
     """For a curve continued on both sides: the ``End`` of the side behind its first point, then ahead."""
+    source: object = field(default=None, repr=False, compare=False)
+    """The problem that was continued: what a restart from one of its points reuses (``restart``)."""
 
     @property
     def success(self) -> bool:
@@ -211,6 +216,11 @@ class Branch:
     def of_kind(self, kind: Kind) -> list:
         """The special points of that kind, in order along the branch."""
         return [s for s in self.special if s.kind is kind]
+
+    def __getstate__(self) -> dict:
+        """A branch sent to another process (a forked pool's result) leaves its ``source`` behind: the problem
+        holds compiled code, which does not pickle; a restart needs the branch in the process that made it."""
+        return {**self.__dict__, "source": None}
 
     def column(self, name: str, special: bool = False) -> np.ndarray:
         """One value per point as an array, by the points' field or property ``name`` (``"parameter"``,

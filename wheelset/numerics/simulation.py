@@ -20,7 +20,7 @@ from scipy.optimize import OptimizeResult
 from .checks import index, positive, vector, whole
 from .errors import IntegrationError
 
-__all__ = ["Ramp", "period_on_section", "poincare_section", "simulate", "stepped_ramp"]
+__all__ = ["IMPLEMENTATION", "Ramp", "period_on_section", "poincare_section", "simulate", "stepped_ramp"]
 
 
 MAX_STEPS_BETWEEN_SAMPLES = 10_000_000
@@ -107,6 +107,10 @@ def _reaching(field, bound):
     reached.terminal = True
     reached.bound = (component, value)
     return reached
+
+
+IMPLEMENTATION = (simulate, _reaching, _comes_near, _result)
+"""The functions a ``simulate`` result depends on: what a stored result keyed by its code hashes."""
 
 
 class Ramp:

@@ -47,7 +47,7 @@ def switch_at_flip(flow: Flow, pd: SpecialCycle, parameter_index, scales: Scales
 
 
 ASYMMETRY_FLOOR = 1e-2
-"""A switch at a pitchfork lands on an asymmetric cycle only if |S x(T/2) − x(0)| (at the orbit's first point,
+"""A switch at a pitchfork lands on an asymmetric cycle only if ``|S x(T/2) − x(0)|`` (at the orbit's first point,
 its components weighted as the step weighs them) exceeds this fraction of its step: on the asymmetric branch it
 grows like the step (with m segments the first point carries about 1/√m of it), on the symmetric one it is the
 corrector's error."""

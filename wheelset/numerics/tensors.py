@@ -14,6 +14,8 @@ import string
 
 import numpy as np
 
+__all__ = ["contract", "derivative_keys", "scatter_indices"]
+
 
 def contract(tensor: np.ndarray, *vectors: np.ndarray) -> np.ndarray:
     """Evaluate the multilinear form ``tensor[i, j, k, ...] u_j v_k ...``.

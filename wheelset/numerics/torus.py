@@ -11,15 +11,26 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import events as ev
 from .bordered import bordered_solve
 from .codim2_events import torus_curve_events
 from .curves import CurveProblem
+from .errors import StartError
 from .kinds import Kind
-from .shooting import monodromy_product
+from .shooting import PeriodicOrbit, monodromy_product
 
-__all__ = ["TorusCurveProblem"]
+__all__ = ["TorusCurveProblem", "torus_angle"]
 
 ENTRIES = ((0, 0), (0, 1), (1, 0), (1, 1))
+
+
+def torus_angle(orbit: PeriodicOrbit) -> float:
+    """κ = cos θ of the complex pair of multipliers nearest the unit circle (a torus curve's extra unknown)."""
+    pairs = ev.complex_pairs(orbit.nontrivial_multipliers)
+    if pairs.size == 0:
+        raise StartError("a torus curve needs a cycle with a complex pair of multipliers")
+    return float(pairs[np.argmin(np.abs(np.abs(pairs) - 1))].real)
+
 
 
 class TorusCurveProblem(CurveProblem):
@@ -89,6 +100,10 @@ class TorusCurveProblem(CurveProblem):
         """M̃² − 2κM̃ + I at ``orbit`` (M̃ the monodromy deflated of its trivial multiplier), with two null vectors."""
         M = orbit.monodromy - np.outer(self.flow.rhs(orbit.state, orbit.parameters), self.deflation(orbit.parameters))
         return M @ M - 2 * kappa * M + np.eye(self.n), 2
+
+    def initial_extra(self, orbit: PeriodicOrbit) -> float:
+        """κ at ``orbit``: the cosine of its complex pair nearest the unit circle."""
+        return torus_angle(orbit)
 
     def start(self, orbit, extra=None):
         """As every curve, and then the pair of entries of Σ whose gradients are the best conditioned there."""

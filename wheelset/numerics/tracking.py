@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import events as ev
 from .codim2_events import merge_turning_points
 from .corrector import correct
 from .curves import CurveProblem, CurveScales
@@ -33,14 +32,6 @@ def _null_direction(jacobian: np.ndarray) -> np.ndarray:
     return vh[-1]
 
 
-def torus_angle(orbit: PeriodicOrbit) -> float:
-    """κ = cos θ of the complex pair of multipliers nearest the unit circle (a torus curve's extra unknown)."""
-    pairs = ev.complex_pairs(orbit.nontrivial_multipliers)
-    if pairs.size == 0:
-        raise StartError("a torus curve needs a cycle with a complex pair of multipliers")
-    return float(pairs[np.argmin(np.abs(np.abs(pairs) - 1))].real)
-
-
 def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int, int], bounds, *,
           settings: ContinuationSettings | None = None, segments: int | None = None, scales: CurveScales | None = None,
           events=(), callback=None, progress=None, **options) -> Branch:
@@ -56,7 +47,7 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     segments = len(orbit.points) if segments is None else segments
     problem = curve(Shooting(flow, segments), orbit.parameters, free, scales or CurveScales.of(orbit, free, bounds),
                     **options)
-    extra = torus_angle(orbit) if problem.extra else None
+    extra = problem.initial_extra(orbit)
     try:
         start = problem.start(orbit, extra)
         start = _onto_curve(problem, start, settings)

@@ -16,7 +16,7 @@ difference inside a region from one at its boundary).
 
 ``attractor_at(speed_kmh, radius_difference_mm, settle)`` is the sweep's computation (``numerics.sweeps``);
 ``STORED`` is the fine map kept in the repository with the command, grid and ``key`` that made it.  The key is
-what defines a row, and nothing else: the field's expressions (``codegen.expressions_key``), Table 1's values, the
+what defines a row, and nothing else: the field's expressions (``SymbolicVectorField.expressions_key``), Table 1's values, the
 settings of a run and the source of the functions that simulate and classify it (``key``), so that a change of
 any of them is seen and a refactoring elsewhere does not force 4961 runs again.  The book asserts it against the
 code it builds with, and recomputes every point a sentence names (the stored map draws the figure only).
@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import conicity
 from ..model import WheelsetModel
-from ..numerics import codegen, simulation
+from ..numerics import simulation
 from ..numerics.simulation import period_on_section
 from ..numerics.sweeps import Grid, sweep, table_dtype
 
@@ -112,13 +112,13 @@ def _code_of_a_row() -> list:
     """The functions a row's value depends on: this module's run and classification, the model's simulation and
     the integrator they call."""
     return [attractor_at, classify, period_on_section, WheelsetModel.simulate, WheelsetModel.equilibrium,
-            simulation.simulate, simulation._reaching, simulation._comes_near, simulation._result]
+            *simulation.IMPLEMENTATION]
 
 
 def key() -> str:
     """What defines a row of a map (module docstring), hashed: the stored map's rows hold for this key."""
     wheelset = model()
-    parts = {"field": codegen.expressions_key(wheelset.field), "parameters": asdict(wheelset.parameters),
+    parts = {"field": wheelset.field.expressions_key, "parameters": asdict(wheelset.parameters),
              "conicity": repr(wheelset.conicity),
              "settings": {"kick": KICK, "tail": TAIL, "samples_per_second": SAMPLES_PER_SECOND,
                           "distinct_fraction": DISTINCT_FRACTION, "bound": BOUND, "settle": SETTLE},
