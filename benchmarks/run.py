@@ -110,7 +110,7 @@ def branch_task() -> dict:
     the compile work by part; then a second model (type B 0.35 with F_T) in the same process."""
     stamps, stamp = _stamps()
     from wheelset.continuation import continue_cycles
-    from wheelset.numerics import codegen
+    from wheelset.numerics.fields import codegen
     from wheelset.reproduction import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH, paper_model
     from wheelset.reproduction.beyond import EVEN_SPAN_KMH, even_model
 

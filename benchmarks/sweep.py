@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wheelset.numerics.sweeps import Grid, sweep
+from wheelset.numerics.dynamics.sweeps import Grid, sweep
 from wheelset.reproduction import attractor_map
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -75,13 +75,13 @@ def main() -> dict:
             many = Grid.of(a=np.arange(200.0))
             results["cluster_overhead_per_task_s"] = timed(
                 lambda: sweep(nothing, many, fields=("x",), client=client, chunk=1, progress=False,
-                              code=("wheelset.numerics.sweeps",))) / len(many)
+                              code=("wheelset.numerics.dynamics.sweeps",))) / len(many)
         client.close()
         cluster.close()
     many = Grid.of(a=np.arange(200.0))
     results["pool_overhead_per_task_s"] = timed(
         lambda: sweep(nothing, many, fields=("x",), workers=2, chunk=1, progress=False,
-                      code=("wheelset.numerics.sweeps",))) / len(many)
+                      code=("wheelset.numerics.dynamics.sweeps",))) / len(many)
     results["pool_speedup"] = results["pool_1_s"] / results["pool_2_s"]
     results["cluster_speedup"] = results["cluster_1_s"] / results["cluster_2_s"]
     map_point = np.mean([timed(lambda v=v, d=d: attractor_map.attractor_at(v, d)) for v, d in POINTS.points()])

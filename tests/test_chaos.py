@@ -1,12 +1,12 @@
-"""Evidence for chaos (numerics.chaos): Lorenz's attractor passes every criterion, a stable cycle fails them, the
+"""Evidence for chaos (numerics.dynamics.chaos): Lorenz's attractor passes every criterion, a stable cycle fails them, the
 two methods for the largest exponent agree, and the wheelset's two verdicts of the book hold over long runs."""
 import numpy as np
 import pytest
 
 from wheelset.numerics import Flow, lyapunov_exponents
-from wheelset.numerics.chaos import AGREEMENT, chaos_evidence
-from wheelset.numerics.examples import lorenz, stuart_landau
-from wheelset.numerics.lyapunov import separation_exponent
+from wheelset.numerics.dynamics.chaos import AGREEMENT, chaos_evidence
+from wheelset.numerics.fields.examples import lorenz, stuart_landau
+from wheelset.numerics.dynamics.lyapunov import separation_exponent
 from wheelset.reproduction import chaos
 
 CLASSICAL = (10.0, 28.0, 8.0 / 3.0)

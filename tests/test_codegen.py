@@ -11,10 +11,10 @@ import pytest
 import sympy as sp
 
 from wheelset import environment
-from wheelset.numerics import cache, codegen
-from wheelset.numerics.errors import UnsafeCacheError
-from wheelset.numerics.field import SymbolicVectorField
-from wheelset.numerics.flow import Flow
+from wheelset.numerics.fields import cache, codegen
+from wheelset.numerics.core.errors import UnsafeCacheError
+from wheelset.numerics.fields.field import SymbolicVectorField
+from wheelset.numerics.fields.flow import Flow
 
 x, y, r = sp.symbols("x y r")
 
@@ -107,8 +107,8 @@ def test_a_directory_others_can_write_is_refused(tmp_path, monkeypatch):
 FILL = textwrap.dedent("""
     import sys
     import sympy as sp
-    from wheelset.numerics.field import SymbolicVectorField
-    from wheelset.numerics.flow import Flow
+    from wheelset.numerics.fields.field import SymbolicVectorField
+    from wheelset.numerics.fields.flow import Flow
     x, y, r = sp.symbols("x y r")
     field = SymbolicVectorField([r * x - y - x * (x**2 + y**2) + 0.75, x + r * y - y * (x**2 + y**2)], (x, y), (r,))
     run = Flow(field).run([0.5, 0.1], 1.0, [0.3], monodromy=True, sensitivities=[0])
@@ -166,8 +166,8 @@ EVERY_OPERATION = [
 
 def test_the_compiled_code_evaluates_what_sympy_evaluates(rng):
     """Every operation and function of ``llvm_ir`` against sympy's own evaluation, at random points."""
-    from wheelset.numerics.llvm_ir import function_ir, module_ir
-    from wheelset.numerics.native import compile_ir
+    from wheelset.numerics.fields.llvm_ir import function_ir, module_ir
+    from wheelset.numerics.fields.native import compile_ir
 
     function = function_ir("wheelset_test_every_operation", [("x", (a, b)), ("p", (c,))], EVERY_OPERATION)
     address = compile_ir(module_ir([function]), [function.name])[function.name]

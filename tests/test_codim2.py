@@ -5,9 +5,10 @@ import sympy as sp
 
 from wheelset.numerics import (ContinuationSettings, FlipCurveProblem, Flow, FoldCurveProblem, Kind,
                                PeriodicOrbitProblem, Scales, Shooting, SymbolicVectorField, TorusCurveProblem,
-                               examples, from_orbits, track)
-from wheelset.numerics.normal_form import first_lyapunov_coefficient, second_lyapunov_coefficient
-from wheelset.numerics.tensors import contract
+                               from_orbits, track)
+from wheelset.numerics.fields import examples
+from wheelset.numerics.equilibria.normal_form import first_lyapunov_coefficient, second_lyapunov_coefficient
+from wheelset.numerics.fields.tensors import contract
 
 x, y, u, w, a, b = sp.symbols("x y u w a b")
 SETTINGS = ContinuationSettings(step=0.01, max_step=0.2, max_points=300)

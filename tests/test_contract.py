@@ -1,4 +1,4 @@
-"""The contract of ``numerics.problem`` is enough: a problem and two events written here, to the documented
+"""The contract of ``numerics.continuation.problem`` is enough: a problem and two events written here, to the documented
 extension points only, run through the one loop.
 
 The problem: equilibria of ẋ = y, ẏ = β1 + β2 x + x² + x y (the Bogdanov–Takens normal form) in β1 at fixed β2.

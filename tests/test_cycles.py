@@ -6,8 +6,9 @@ import sympy as sp
 from wheelset.continuation import continue_cycles, cycle_at
 from wheelset.numerics import (ContinuationSettings, CorrectorFailure, Flow, IntegrationError, Kind,
                                PeriodicOrbitProblem, Scales, Shooting, ShootingError, Status, SymbolicVectorField,
-                               branch_from, continuation, cycles, examples, from_hopf, from_orbits, locate_hopf,
-                               switch_at_flip)
+                               branch_from, continuation, from_hopf, from_orbits, locate_hopf, switch_at_flip)
+from wheelset.numerics.fields import examples
+from wheelset.numerics.periodic import cycles
 
 x, y, z, mu = sp.symbols("x y z mu")
 
@@ -241,7 +242,7 @@ def test_continuation_reports_bad_starts_and_settings(fold_system):
 def test_corrector_accepts_its_noise_floor():
     """A corrector whose residual has rounding noise it cannot get below must converge there, not fail."""
     from wheelset.numerics import ContinuationProblem, Evaluation
-    from wheelset.numerics.corrector import correct
+    from wheelset.numerics.continuation.corrector import correct
 
     class NoisyCircle(ContinuationProblem):
         weights = np.ones(2)
@@ -260,7 +261,7 @@ def test_corrector_accepts_its_noise_floor():
 
 def test_a_failed_location_reports_its_bracket(fold_system, monkeypatch):
     """When the corrector fails inside the bracket, the special point says so, with the bracket, and the branch goes on."""
-    from wheelset.numerics import locate
+    from wheelset.numerics.continuation import locate
 
     field, flow, _ = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))
@@ -280,7 +281,7 @@ def test_a_failed_location_reports_its_bracket(fold_system, monkeypatch):
 def test_a_trial_the_corrector_carries_out_of_the_step_is_refused(fold_system, monkeypatch):
     """Near a singular point Newton can converge onto a distant part of the curve; such a trial must not become an
     end of the bracket (it once put a branch point 0.5 km/h from where it lies)."""
-    from wheelset.numerics import locate
+    from wheelset.numerics.continuation import locate
 
     field, flow, _ = fold_system
     hopf = locate_hopf(field, [0, 0], [-0.5], 0, (-0.5, 0.5))

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics.field import SymbolicVectorField
-from wheelset.numerics.tensors import contract
+from wheelset.numerics.fields.field import SymbolicVectorField
+from wheelset.numerics.fields.tensors import contract
 
 
 def finite_difference(f, x, h=1e-6):

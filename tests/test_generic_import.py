@@ -14,7 +14,7 @@ SCRIPT = textwrap.dedent(f"""
         sys.modules[name] = None  # blocked: importing it raises ImportError
     import os
     import wheelset.numerics as numerics
-    from wheelset.numerics import cache
+    from wheelset.numerics.fields import cache
     assert not os.path.exists(os.environ["WHEELSET_CACHE_DIR"]), "the import made the cache directory"
     import sympy as sp
     x, y, r = sp.symbols("x y r")

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wheelset.numerics import Flow, lyapunov_exponents
-from wheelset.numerics.examples import lorenz
+from wheelset.numerics.fields.examples import lorenz
 
 CLASSICAL = (10.0, 28.0, 8.0 / 3.0)
 

@@ -7,7 +7,7 @@ from wheelset.conicity import ExpressionConicity, type_a
 from wheelset.model import WheelsetModel
 from wheelset.parameters import DELTA1
 from wheelset.numerics import poincare_section
-from wheelset.numerics.normal_form import first_lyapunov_coefficient
+from wheelset.numerics.equilibria.normal_form import first_lyapunov_coefficient
 from wheelset.units import kmh_to_ms, ms_to_kmh
 
 

@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wheelset.numerics.hopf import hopf_point_at, locate_hopf
-from wheelset.numerics.normal_form import NotSimpleHopfError, first_lyapunov_coefficient
-from wheelset.numerics.examples import stuart_landau
-from wheelset.numerics.field import SymbolicVectorField
+from wheelset.numerics.equilibria.hopf import hopf_point_at, locate_hopf
+from wheelset.numerics.equilibria.normal_form import NotSimpleHopfError, first_lyapunov_coefficient
+from wheelset.numerics.fields.examples import stuart_landau
+from wheelset.numerics.fields.field import SymbolicVectorField
 
 x, y, z = sp.symbols("x y z")
 
@@ -102,7 +102,7 @@ def test_planar_formula_of_guckenheimer_and_holmes(seed):
     """With quadratic terms (B ≠ 0) the general formula (½ on all three terms, Kuznetsov) gives Re c1 = 2a of
     Guckenheimer & Holmes's closed form; eq.(20) as printed (½ on the C-term only) does not."""
     from wheelset import printed
-    from wheelset.numerics import examples
+    from wheelset.numerics.fields import examples
 
     rng = np.random.default_rng(seed)
     field, a = examples.planar_hopf(1.7, rng.normal(size=7).round(2), rng.normal(size=7).round(2))

@@ -14,15 +14,21 @@ import wheelset.numerics as numerics
 
 ROOT = Path(__file__).resolve().parents[1]
 API = (ROOT / "book" / "api.md").read_text(encoding="utf-8")
-INTERNAL = {"codegen", "compiled_field", "llvm_ir", "native", "integrator", "dop853", "corrector", "bordered",
-            "homoclinic"}
+INTERNAL = {"fields.codegen", "fields.compiled_field", "fields.llvm_ir", "fields.native", "fields.integrator",
+            "fields.dop853", "continuation.corrector", "codim2.bordered", "periodic.homoclinic"}
 """The modules the API page names as internal (the compiler, and helpers the loop and the cycles reach)."""
-MODULES = {m.name for m in pkgutil.iter_modules(numerics.__path__)}
-DOCUMENTED = set(re.findall(r"automodule:: wheelset\.numerics\.(\w+)", API))
+GROUPS = {m.name for m in pkgutil.iter_modules(numerics.__path__) if m.ispkg}
+MODULES = {m.name.removeprefix("wheelset.numerics.") for m in pkgutil.walk_packages(numerics.__path__, "wheelset.numerics.")
+           if not m.ispkg}
+"""Every module of the layer, as ``group.module``."""
+DOCUMENTED = set(re.findall(r"automodule:: wheelset\.numerics\.(\w+\.\w+)\n", API))
+LEAVES = {name.split(".")[1] for name in MODULES}
 
 
 def test_every_module_is_documented_or_named_internal():
     assert DOCUMENTED | INTERNAL == MODULES and not DOCUMENTED & INTERNAL
+    assert GROUPS == set(re.findall(r"automodule:: wheelset\.numerics\.(\w+)\n", API))
+    assert all(m.ispkg for m in pkgutil.iter_modules(numerics.__path__)), "a module outside the groups"
     paragraph = API[API.index("Each module documented here"):API.index("## Generic numerics")]
     assert all(f"`{name}`" in paragraph for name in INTERNAL)
 
@@ -74,12 +80,12 @@ def test_the_edge_the_reproduction_and_the_notebooks_import_only_public_names():
     for where, source, package in _sources():
         for module, name in _generic_imports(source, package):
             short = module.removeprefix("wheelset.numerics").lstrip(".")
-            if name is not None and short == "" and name in MODULES:
-                short, name = name, None
-            if short and short not in DOCUMENTED:
+            if name is not None and f"{short}.{name}" in MODULES:
+                short, name = f"{short}.{name}", None
+            if short and short not in DOCUMENTED | GROUPS:
                 wrong.append(f"{where}: module {short} is internal")
             elif name is not None and name not in importlib.import_module(module).__all__:
                 wrong.append(f"{where}: {module}.{name} is not in its __all__")
-        for module, private in re.findall(rf"\b({'|'.join(sorted(MODULES))})\.(_\w+)", source):
+        for module, private in re.findall(rf"\b({'|'.join(sorted(LEAVES))})\.(_\w+)", source):
             wrong.append(f"{where}: {module}.{private} is private")
     assert not wrong, "\n".join(wrong)

@@ -5,7 +5,8 @@ import pytest
 
 from wheelset import WheelsetModel, conicity, linear
 from wheelset.continuation import continue_cycles
-from wheelset.numerics import ContinuationSettings, simulation
+from wheelset.numerics import ContinuationSettings
+from wheelset.numerics.dynamics import simulation
 from wheelset.units import mm_to_m
 
 

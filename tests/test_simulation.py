@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from wheelset.numerics import Flow, period_on_section, stepped_ramp
-from wheelset.numerics.examples import ToyHunting
+from wheelset.numerics.fields.examples import ToyHunting
 
 TOY = ToyHunting(l2=3.0, omega=1.0, k=0.5)
 L1 = -2.6

@@ -6,10 +6,10 @@ import textwrap
 import numpy as np
 import pytest
 
-from wheelset.numerics import sweeps
-from wheelset.numerics.sweeps import Grid, PointStatus, sweep
+from wheelset.numerics.dynamics import sweeps
+from wheelset.numerics.dynamics.sweeps import Grid, PointStatus, sweep
 
-CODE = ("wheelset.numerics.sweeps",)
+CODE = ("wheelset.numerics.dynamics.sweeps",)
 
 
 def product(a, b):
@@ -48,13 +48,13 @@ def test_a_store_resumes_and_a_code_change_recomputes(tmp_path):
     assert (again.computed, again.reused) == (0, 6)
     assert np.array_equal(first.table["product"], again.table["product"], equal_nan=True)
     other = sweep(product, GRID, fields=("product", "sum"), workers=1, progress=False, store=store,
-                  code=("wheelset.numerics.examples",))
+                  code=("wheelset.numerics.fields.examples",))
     assert other.computed == 6 and other.code != first.code
 
 
 INTERRUPTED = """
 import os, signal, sys
-from wheelset.numerics.sweeps import Grid, sweep
+from wheelset.numerics.dynamics.sweeps import Grid, sweep
 
 def square_until_killed(a):
     if a == KILLED_AT:  # the process dies here, as under a power cut: no cleanup, no flush
@@ -63,7 +63,7 @@ def square_until_killed(a):
 
 KILLED_AT = int(sys.argv[2])
 sweep(square_until_killed, Grid.of(a=range(60)), fields=("square",), workers=1, chunk=1, progress=False,
-      store=sys.argv[1], code=("wheelset.numerics.sweeps",))
+      store=sys.argv[1], code=("wheelset.numerics.dynamics.sweeps",))
 """
 KILLED_AT = 25
 
@@ -101,7 +101,7 @@ def test_bad_grids_are_named():
 
 
 def test_code_hash_reads_the_sources():
-    assert sweeps.code_hash("wheelset.numerics.sweeps") == sweeps.code_hash(sweeps)
+    assert sweeps.code_hash("wheelset.numerics.dynamics.sweeps") == sweeps.code_hash(sweeps)
     assert sweeps.code_hash("wheelset.numerics") != sweeps.code_hash(sweeps)
 
 

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from conftest import import_or_skip
-from wheelset.numerics.sweeps import Grid, sweep
+from wheelset.numerics.dynamics.sweeps import Grid, sweep
 
 distributed = import_or_skip("distributed", "pip install -r environment.txt")
 
-CODE = ("wheelset.numerics.sweeps",)
+CODE = ("wheelset.numerics.dynamics.sweeps",)
 GRID = Grid.of(a=np.arange(8.0), b=[0.5, 1.5, 2.5])
 FIELDS = ("value",)
 LIMIT_S = 180

@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, Scales, Shooting, StartError,
-                               continuation, cycles, examples, from_orbits, switching)
+                               continuation, from_orbits)
+from wheelset.numerics.fields import examples
+from wheelset.numerics.periodic import cycles, switching
 
 SCALES = Scales(1.0, 2 * np.pi, 0.3)
 

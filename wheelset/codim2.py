@@ -4,7 +4,7 @@
 continues the curve of folds (LPC), flips (PD) or tori (NS) of cycles
 through a special point of a branch from ``continuation.continue_cycles``,
 in both directions, until each end leaves the box, the curve closes, its
-cycles shrink to an equilibrium, or a step fails (``numerics.tracking``).
+cycles shrink to an equilibrium, or a step fails (``numerics.codim2.tracking``).
 The two free parameters are the two keywords given, in their order: any
 two of ``speed_kmh`` (km/h), ``f11_mn`` (MN), ``radius_difference_mm`` (mm)
 and the conicity's shape parameters, by name (dimensionless, e.g.
@@ -28,19 +28,20 @@ from scipy.optimize import brentq
 from . import linear
 from .continuation import SpecialCycle, progress_bar
 from .model import F11, RADIUS_DIFFERENCE, SPEED, SpeedAndCreep, WheelsetModel
-from .numerics import hopf as generic_hopf
-from .numerics.checks import interval, whole
-from .numerics.curves import FlipCurveProblem, FoldCurveProblem
-from .numerics.errors import NumericsError
-from .numerics.events import ParameterValue
-from .numerics.kinds import Kind
-from .numerics.normal_form import second_lyapunov_coefficient
-from .numerics.results import Branch, CurvePoint as GenericCurvePoint, SpecialCurvePoint, Status, recast
-from .numerics.settings import ContinuationSettings
-from .numerics.tensors import contract
-from .numerics.torus import TorusCurveProblem
-from .numerics.tracking import DEFAULT_SETTINGS
-from .numerics.tracking import track as track_curve
+from .numerics.equilibria import hopf as generic_hopf
+from .numerics.core.checks import interval, whole
+from .numerics.codim2.curves import FlipCurveProblem, FoldCurveProblem
+from .numerics.core.errors import NumericsError
+from .numerics.continuation.events import ParameterValue
+from .numerics.core.kinds import Kind
+from .numerics.equilibria.normal_form import second_lyapunov_coefficient
+from .numerics.periodic.cycle_points import CurvePoint as GenericCurvePoint, SpecialCurvePoint
+from .numerics.continuation.results import Branch, Status, recast
+from .numerics.continuation.settings import ContinuationSettings
+from .numerics.fields.tensors import contract
+from .numerics.codim2.torus import TorusCurveProblem
+from .numerics.codim2.tracking import DEFAULT_SETTINGS
+from .numerics.codim2.tracking import track as track_curve
 from .units import (f11_range, keywords_only, kmh_to_ms, m_to_mm, mm_to_m, mn_to_n, ms_to_kmh, n_to_mn,
                     radius_difference_range, speed_range)
 
@@ -189,7 +190,7 @@ class HopfCurvePoint(SpeedAndCreep):
     """The full parameter vector at the point (the speed of eq.(8))."""
     omega: float
     lyapunov: float
-    """MATCONT's Re c1 (see ``numerics.normal_form``)."""
+    """MATCONT's Re c1 (see ``numerics.equilibria.normal_form``)."""
     numerical_speed: float
     """The speed (m/s) where the eigenvalues of A0 cross the axis, located without the closed form."""
     eigenvalues: np.ndarray

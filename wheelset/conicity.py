@@ -24,8 +24,8 @@ import numpy as np
 import sympy as sp
 from numpy.polynomial import hermite
 
-from .numerics.checks import positive
-from .numerics.field import check_smooth
+from .numerics.core.checks import positive
+from .numerics.fields.field import check_smooth
 
 NOMINAL_DISPLACEMENT = 0.003
 """Lateral displacement (m) at which the nominal equivalent conicity is taken."""

@@ -1,12 +1,12 @@
 """Branches of cycles of the wheelset in the speed, with km/h at the edge (§5.1, Fig.5).
 
 ``continue_cycles(model, hopf, speed_kmh=(lo, hi))`` continues the cycles
-born at a Hopf point by shooting (``numerics.cycles`` over the loop of
-``numerics.palc``).  The result is a ``numerics.Branch`` of ``Cycle`` points
+born at a Hopf point by shooting (``numerics.periodic.cycles`` over the loop of
+``numerics.continuation.palc``).  The result is a ``numerics.Branch`` of ``Cycle`` points
 (``.speed_kmh``, ``.speed`` in m/s, ``.f11_mn``, ``.period`` (s),
 ``.amplitude`` (max ``|y|``, m), ``.multipliers``, ``.stable``, ``.orbit``) and
 ``SpecialCycle`` points (also ``.kind``, a ``Kind``; ``.coefficient`` in
-MATCONT's convention, see ``numerics.periodic_normal_form``;
+MATCONT's convention, see ``numerics.periodic.periodic_normal_form``;
 ``.coefficient_invariant``; ``.converged``; ``.bracket_kmh``; ``.index``),
 with ``.status``, ``.message``, ``.settings`` and ``.counts``.
 
@@ -19,14 +19,15 @@ from dataclasses import dataclass
 
 from . import environment
 from .model import SPEED, HopfPoint, SpeedAndCreep, WheelsetModel
-from .numerics import cycles, switching
-from .numerics.checks import positive, whole
-from .numerics.kinds import Kind
-from .numerics.palc import continuation
-from .numerics.progress import ProgressBar
-from .numerics.results import Branch, CyclePoint, SpecialCycle as GenericSpecialCycle, recast
-from .numerics.settings import ContinuationSettings
-from .numerics.shooting import Shooting
+from .numerics.periodic import cycles, switching
+from .numerics.core.checks import positive, whole
+from .numerics.core.kinds import Kind
+from .numerics.continuation.palc import continuation
+from .numerics.core.progress import ProgressBar
+from .numerics.periodic.cycle_points import CyclePoint, SpecialCycle as GenericSpecialCycle
+from .numerics.continuation.results import Branch, recast
+from .numerics.continuation.settings import ContinuationSettings
+from .numerics.periodic.shooting import Shooting
 from .units import keywords_only, m_to_mm, ms_to_kmh, speed_from, speed_range
 
 FIRST_AMPLITUDE_M = 1e-5
@@ -101,7 +102,7 @@ def continue_cycles(model: WheelsetModel, hopf_point: HopfPoint, *, speed_kmh, s
     set from ``speed_kmh``.  The branch also ends once the amplitude exceeds ``max_amplitude`` (m, e.g. the
     range in which a fitted conicity is valid).  ``symmetric`` (default: whenever the model is odd,
     ``model.symmetry``) continues symmetric cycles over half a period, where folds and symmetry-breaking
-    pitchforks (``Kind.SBP``) are told apart by construction (``numerics.shooting``).  ``callback(point)``
+    pitchforks (``Kind.SBP``) are told apart by construction (``numerics.periodic.shooting``).  ``callback(point)``
     sees each point as it is accepted.
     """
     _check(model, hopf_point)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .numerics import cache
+from .numerics.fields import cache
 
 CACHE_VARIABLE = "WHEELSET_CACHE_DIR"
 PROGRESS_VARIABLE = "WHEELSET_PROGRESS"

@@ -20,7 +20,7 @@ speed, the longitudinal creep coefficient f11 (a4 = 2 f11 b/(r0 J) and
 a7 = 2 f11 b²/J, which §5.2 varies), a1, a2, a3, a5, a6, δ1/m, δ2/m and the
 parameters of the conicity (the A, c, w of a Gaussian sum, and any shape
 parameter such as an asymmetry, by its name).  One compilation (cached on
-disk, see ``numerics.codegen``) therefore serves every parameter set.  The
+disk, see ``numerics.fields.codegen``) therefore serves every parameter set.  The
 generic numerics see only ``model.field``; this module is the edge where m/s
 and N meet km/h and MN: every method takes the speed as ``speed_kmh=`` (or
 ``speed=`` in m/s) and f11 as ``f11_mn=`` (or ``f11=`` in N).
@@ -35,13 +35,13 @@ import sympy as sp
 
 from . import linear
 from .conicity import is_even, type_b
-from .numerics import hopf as generic_hopf
-from .numerics.hopf import follow_equilibrium
-from .numerics import simulation
-from .numerics.checks import positive
-from .numerics.errors import NoCrossingError
-from .numerics.field import SymbolicVectorField
-from .numerics.flow import Flow
+from .numerics.equilibria import hopf as generic_hopf
+from .numerics.equilibria.hopf import follow_equilibrium
+from .numerics.dynamics import simulation
+from .numerics.core.checks import positive
+from .numerics.core.errors import NoCrossingError
+from .numerics.fields.field import SymbolicVectorField
+from .numerics.fields.flow import Flow
 from .parameters import Parameters
 from .units import (f11_from, keywords_only, kmh_to_ms, m_to_mm, ms_to_kmh, n_to_mn, radius_difference_from,
                     speed_from, speed_range)
@@ -277,7 +277,7 @@ class WheelsetModel:
         sequence, km/h) or of f11 (``f11_mn`` a sequence, MN, at the one speed ``speed_kmh``).
 
         Each run lasts ``settle`` seconds and starts where the previous one ended, as on a test rig whose speed
-        is stepped (``numerics.simulation.stepped_ramp``); the amplitude is taken over the last ``tail``
+        is stepped (``numerics.dynamics.simulation.stepped_ramp``); the amplitude is taken over the last ``tail``
         seconds.  Stepping up and then down exposes hysteresis where two stable cycles coexist.
         """
         p, index, values = self._ramped(speed_kmh, f11_mn)
@@ -316,7 +316,7 @@ class WheelsetModel:
         """Integrate from ``x0`` for ``t_end`` > 0 seconds with ODEPACK's LSODA (keywords as ``parameter_vector``).
 
         A different integrator from the shooting's own (an independent check).  Returns a result with scipy's
-        names (``numerics.simulation.simulate``); ``.t`` and ``.y`` sample ``samples`` times.  With ``max_displacement`` (m) the run stops where
+        names (``numerics.dynamics.simulation.simulate``); ``.t`` and ``.y`` sample ``samples`` times.  With ``max_displacement`` (m) the run stops where
         ``|y|`` first reaches it: ``.status`` is then 1 and ``.t_events[0]`` holds the time.
         """
         bound = None if max_displacement is None else (0, positive(max_displacement, "max_displacement", "m"))

@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass, fields
 from importlib import resources
 
-from .numerics.checks import non_negative, positive, real
+from .numerics.core.checks import non_negative, positive, real
 from .units import check_creep_coefficient
 
 RECONSTRUCTION_FILE = "table1_reconstruction.json"

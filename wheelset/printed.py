@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from .numerics.normal_form import critical_eigenvectors
+from .numerics.equilibria.normal_form import critical_eigenvectors
 from .symbolic import a1, a2, a3, a4, a5, a6, a7, l0, l1, l2, v, w
 
 CHARACTERISTIC_COEFFICIENTS = (

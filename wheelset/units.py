@@ -12,7 +12,7 @@ import functools
 import math
 import numbers
 
-from .numerics.checks import interval
+from .numerics.core.checks import interval
 
 KMH_PER_MS = 3.6
 N_PER_MN = 1e6

@@ -22,7 +22,7 @@ from .. import linear
 from ..codim2 import track
 from ..continuation import continue_cycles
 from ..numerics import Kind
-from ..numerics.sweeps import forked_map
+from ..numerics.dynamics.sweeps import forked_map
 from ..units import mm_to_m
 from . import attractor_map
 

@@ -14,18 +14,21 @@ settled point from a slow transient, near a bifurcation: ``settled(row)`` is Fal
 ``DRIFT_LIMIT``, and a comparison of two maps skips such points (``disagreements``, which also tells a
 difference inside a region from one at its boundary).
 
-``attractor_at(speed_kmh, radius_difference_mm, settle)`` is the sweep's computation (``numerics.sweeps``);
+``attractor_at(speed_kmh, radius_difference_mm, settle)`` is the sweep's computation (``numerics.dynamics.sweeps``);
 ``STORED`` is the fine map kept in the repository with the command, grid and ``key`` that made it.  The key is
 what defines a row, and nothing else: the field's expressions (``SymbolicVectorField.expressions_key``), Table 1's values, the
-settings of a run and the source of the functions that simulate and classify it (``key``), so that a change of
+settings of a run and the code of the functions that simulate and classify it, without their docstrings and
+comments (``key``, ``code_of``), so that a change of
 any of them is seen and a refactoring elsewhere does not force 4961 runs again.  The book asserts it against the
 code it builds with, and recomputes every point a sentence names (the stored map draws the figure only).
 """
 from __future__ import annotations
 
+import ast
 import hashlib
 import inspect
 import json
+import textwrap
 from dataclasses import asdict
 from enum import IntEnum
 from functools import lru_cache
@@ -35,9 +38,9 @@ import numpy as np
 
 from .. import conicity
 from ..model import WheelsetModel
-from ..numerics import simulation
-from ..numerics.simulation import period_on_section
-from ..numerics.sweeps import Grid, sweep, table_dtype
+from ..numerics.dynamics import simulation
+from ..numerics.dynamics.simulation import period_on_section
+from ..numerics.dynamics.sweeps import Grid, sweep, table_dtype
 
 KICK = 1e-3
 """The initial lateral displacement from the equilibrium, m."""
@@ -104,7 +107,7 @@ def grid(speed_step_kmh: float, offset_step_mm: float) -> Grid:
 
 
 def compute(speed_step_kmh: float, offset_step_mm: float, **options):
-    """The map on ``grid(speed_step_kmh, offset_step_mm)`` (``options`` go to ``numerics.sweeps.sweep``)."""
+    """The map on ``grid(speed_step_kmh, offset_step_mm)`` (``options`` go to ``numerics.dynamics.sweeps.sweep``)."""
     return sweep(attractor_at, grid(speed_step_kmh, offset_step_mm), fields=FIELDS, code=key(), **options)
 
 
@@ -115,6 +118,17 @@ def _code_of_a_row() -> list:
             *simulation.IMPLEMENTATION]
 
 
+def code_of(function) -> str:
+    """A function's code as Python reads it: its source parsed and written back without its docstring and comments,
+    so that a reworded docstring or comment does not change what defines a row."""
+    definition = ast.parse(textwrap.dedent(inspect.getsource(function))).body[0]
+    body = definition.body
+    if body and isinstance(body[0], ast.Expr) and isinstance(getattr(body[0], "value", None), ast.Constant) \
+            and isinstance(body[0].value.value, str):
+        definition.body = body[1:] or [ast.Pass()]
+    return ast.unparse(definition)
+
+
 def key() -> str:
     """What defines a row of a map (module docstring), hashed: the stored map's rows hold for this key."""
     wheelset = model()
@@ -122,7 +136,7 @@ def key() -> str:
              "conicity": repr(wheelset.conicity),
              "settings": {"kick": KICK, "tail": TAIL, "samples_per_second": SAMPLES_PER_SECOND,
                           "distinct_fraction": DISTINCT_FRACTION, "bound": BOUND, "settle": SETTLE},
-             "code": [inspect.getsource(function) for function in _code_of_a_row()]}
+             "code": [code_of(function) for function in _code_of_a_row()]}
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -175,10 +189,10 @@ def _plain(value):
 
 
 def load_stored() -> tuple[dict, np.ndarray]:
-    """The stored fine map: (its command, key and grid; its table)."""
+    """The stored fine map: (its command, key and grid, and how it was re-keyed if it was; its table)."""
     payload = json.loads(resources.files("wheelset.data").joinpath(STORED).read_text())
     table = np.array([tuple(row) for row in payload["rows"]], dtype=table_dtype(payload["grid"], payload["fields"]))
-    return {k: payload[k] for k in ("command", "key", "grid")}, table
+    return {k: payload[k] for k in ("command", "key", "grid", "rekeyed") if k in payload}, table
 
 
 def main(argv=None) -> None:

@@ -25,8 +25,8 @@ from ..continuation import continue_cycles, period_doubling_cascade, switch_at_p
     switch_at_symmetry_breaking
 from ..model import WheelsetModel
 from ..numerics import ContinuationSettings, Kind, lyapunov_exponents, poincare_section
-from ..numerics.errors import RECOVERABLE
-from ..numerics.sweeps import forked_map
+from ..numerics.core.errors import RECOVERABLE
+from ..numerics.dynamics.sweeps import forked_map
 from ..units import MM_PER_M
 from . import numbers
 from .orbit_diagram import period, section_values, stable_cycles_at, unexplained
@@ -173,7 +173,7 @@ def _diagram(which: int) -> np.ndarray:
 def orbit_diagrams() -> tuple:
     """((speeds, y at the maxima in mm) for eq.(27), the same for type B): each stepped up from a small kick that
     owes nothing to a continuation and back down, ``SETTLE`` seconds a step, ``CROSSINGS`` maxima each; the two
-    run side by side on the machine's cores (``numerics.sweeps.forked_map``)."""
+    run side by side on the machine's cores (``numerics.dynamics.sweeps.forked_map``)."""
     eq27, even = forked_map(_diagram, range(2), workers=2)
     return ((_there_and_back(EQ27_DOWN_AND_UP), MM_PER_M * eq27), (_there_and_back(EVEN_UP), MM_PER_M * even))
 

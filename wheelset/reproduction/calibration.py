@@ -35,10 +35,10 @@ import numpy as np
 from ..conicity import type_b_extended
 from ..continuation import continue_cycles
 from ..model import WheelsetModel
-from ..numerics.errors import ConvergenceError
-from ..numerics.kinds import Kind
-from ..numerics.settings import ContinuationSettings
-from ..numerics.sweeps import forked_map
+from ..numerics.core.errors import ConvergenceError
+from ..numerics.core.kinds import Kind
+from ..numerics.continuation.settings import ContinuationSettings
+from ..numerics.dynamics.sweeps import forked_map
 from ..parameters import Parameters
 from . import registry
 from .numbers import SECTION51_MAX_AMPLITUDE, SECTION51_SPEEDS_KMH

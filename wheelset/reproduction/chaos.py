@@ -1,4 +1,4 @@
-"""The book's two verdicts of chaos beyond the paper, to the standard of ``numerics.chaos``.
+"""The book's two verdicts of chaos beyond the paper, to the standard of ``numerics.dynamics.chaos``.
 
 * ``TYPE_B``: type B 0.35 with the lateral force (*Beyond the paper*, section 2) at 156.5 km/h, above the
   accumulation of its period-doubling cascade, from 4 mm and 3 mm displacements;
@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import conicity, linear
 from ..model import WheelsetModel
-from ..numerics.chaos import ChaosEvidence, chaos_evidence
+from ..numerics.dynamics.chaos import ChaosEvidence, chaos_evidence
 from ..units import kmh_to_ms, m_to_mm
 from .tables import Table
 

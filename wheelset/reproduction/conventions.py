@@ -1,7 +1,7 @@
 """How the paper's normal-form coefficients of cycles depend on MATCONT's conventions and mesh (chapters 5, 5.2).
 
-Each function evaluates MATCONT's own formulas (``numerics.matcont``, on the
-collocation of ``numerics.collocation``) on our cycles, for several meshes,
+Each function evaluates MATCONT's own formulas (``numerics.periodic.matcont``, on the
+collocation of ``numerics.periodic.collocation``) on our cycles, for several meshes,
 beside our invariant coefficients and the paper's values, and returns a
 ``tables.Table`` together with the numbers for the notebook's asserts.
 """
@@ -12,12 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..codim2 import nearest_point
-from ..numerics import cycles, examples, matcont
-from ..numerics.collocation import Mesh
-from ..numerics.flow import Flow
-from ..numerics.kinds import Kind
-from ..numerics.settings import ContinuationSettings
-from ..numerics.shooting import Shooting
+from ..numerics.fields import examples
+from ..numerics.periodic import cycles, matcont
+from ..numerics.periodic.collocation import Mesh
+from ..numerics.fields.flow import Flow
+from ..numerics.core.kinds import Kind
+from ..numerics.continuation.settings import ContinuationSettings
+from ..numerics.periodic.shooting import Shooting
 from . import registry
 from .numbers import codim2_point, paper_curve, paper_model, special_point
 from .tables import Table

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b
-from ..numerics.normal_form import first_lyapunov_coefficient
+from ..numerics.equilibria.normal_form import first_lyapunov_coefficient
 from ..parameters import Parameters
 from ..units import MM_PER_M, ms_to_kmh, n_to_mn
 from . import figures

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import FancyArrowPatch, Rectangle
 
-from ..numerics.kinds import Kind
+from ..numerics.core.kinds import Kind
 from ..units import MM_PER_M
 
 

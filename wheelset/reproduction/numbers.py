@@ -20,10 +20,10 @@ from ..codim2 import crossings, nearest_point, track
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
 from ..continuation import continue_cycles, cycle_at
 from ..model import HopfPoint, WheelsetModel
-from ..numerics import matcont
-from ..numerics.collocation import Mesh
-from ..numerics.kinds import Kind
-from ..numerics.results import Branch
+from ..numerics.periodic import matcont
+from ..numerics.periodic.collocation import Mesh
+from ..numerics.core.kinds import Kind
+from ..numerics.continuation.results import Branch
 from ..parameters import Parameters
 from ..units import m_to_mm, n_to_mn
 from . import registry
@@ -290,7 +290,7 @@ def fold_curve_parts(parameters="paper") -> list:
     """The fold curve cut at its cusps into parts labelled as Fig.6 does, by the sign of b:
     T₁ holds LPC1 (where the curve starts), T₂ the part between the cusps (it holds LPC2), T₃ the other.
     Returns [(label, points), ...] with the label carrying the sign, e.g. "T₁⁺"."""
-    from ..numerics.periodic_normal_form import fold_coefficient
+    from ..numerics.periodic.periodic_normal_form import fold_coefficient
 
     P = parameter_set(parameters)
     curve = paper_curve(Kind.LPC, P)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..continuation import cycle_at
-from ..numerics.simulation import period_on_section, poincare_section
+from ..numerics.dynamics.simulation import period_on_section, poincare_section
 from ..units import MM_PER_M
 from .attractor_map import DISTINCT_FRACTION
 

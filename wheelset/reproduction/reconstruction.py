@@ -28,8 +28,8 @@ from scipy.optimize import least_squares
 
 from .. import linear
 from ..conicity import TYPE_A_WIDTHS, TYPE_B_AMPLITUDES, type_a, type_b, type_b_extended
-from ..numerics.errors import ConvergenceError
-from ..numerics.normal_form import first_lyapunov_coefficient
+from ..numerics.core.errors import ConvergenceError
+from ..numerics.equilibria.normal_form import first_lyapunov_coefficient
 from ..parameters import DELTA1, Parameters
 from ..units import KMH_PER_MS
 from . import registry

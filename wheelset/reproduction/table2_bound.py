@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import highspy
 
-from ..numerics.errors import ConvergenceError
+from ..numerics.core.errors import ConvergenceError
 from ..units import KMH_PER_MS
 
 

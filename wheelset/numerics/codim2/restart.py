@@ -1,0 +1,70 @@
+"""Restarts from a computed branch of cycles (AUTO's ``IRS``, BifurcationKit's ``continuation(br, ind)``): the
+branch keeps the problem it continued (``Branch.source``), so a new branch or curve from one of its special
+points needs only what is new.
+
+* ``branch_from(branch, point)``: at a flip (PD) the period-2 cycles, at a symmetry-breaking pitchfork (SBP) the
+  asymmetric ones (``switching``), with the branch's flow, free parameter, scales, segments and settings;
+* ``curve_from(branch, point, free, bounds)``: the curve of the point's kind (LPC, PD, NS) in two parameters
+  (``tracking.track``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..continuation.palc import continuation
+from ..continuation.results import Branch
+from ..core.kinds import Kind
+from ..periodic.cycles import PeriodicOrbitProblem
+from ..periodic.switching import switch_at_flip, switch_at_symmetry_breaking
+from .curves import FlipCurveProblem, FoldCurveProblem
+from .torus import TorusCurveProblem
+from .tracking import track
+
+__all__ = ["CURVES", "SWITCH_FRACTION", "branch_from", "curve_from"]
+
+CURVES = {Kind.LPC: FoldCurveProblem, Kind.PD: FlipCurveProblem, Kind.NS: TorusCurveProblem}
+"""The curve problem of each kind of special point of cycles."""
+
+SWITCH_FRACTION = 0.1
+"""The default first step onto a new branch: this fraction of the state's scale in the branch's metric (ten
+times a first cycle from a Hopf point at the default scales)."""
+
+
+def _cycle_problem(branch: Branch, point) -> PeriodicOrbitProblem:
+    problem = branch.source
+    if not isinstance(problem, PeriodicOrbitProblem):
+        raise TypeError(f"a restart needs a branch of cycles continued by this library (its source a "
+                        f"PeriodicOrbitProblem), got one of {type(problem).__name__}")
+    if point not in branch.special:
+        raise ValueError(f"the point {point!r:.80} is not a special point of this branch")
+    return problem
+
+
+def branch_from(branch: Branch, point, settings=None, amplitude: float | None = None,
+                segments: int | None = None, **loop) -> Branch:
+    """The branch born at ``point`` of ``branch``: the period-2 cycles at a PD, the asymmetric cycles at an SBP.
+
+    ``amplitude`` is the first step's size in the state's units (default ``SWITCH_FRACTION`` of the branch's
+    state scale); ``settings`` and ``segments`` default to the branch's; ``loop`` goes to ``palc.continuation``.
+    """
+    problem = _cycle_problem(branch, point)
+    switches = {Kind.PD: switch_at_flip, Kind.SBP: switch_at_symmetry_breaking}
+    if point.kind not in switches:
+        raise ValueError(f"a new branch of cycles starts at a PD or an SBP point, not at {point.kind}; "
+                         f"curve_from follows the curve of an LPC, PD or NS point")
+    amplitude = SWITCH_FRACTION * float(np.max(problem.state_scale)) if amplitude is None else amplitude
+    segments = problem.shooting.segments if segments is None else segments
+    new, first, second = switches[point.kind](
+        problem.flow, point, problem.parameter_index, problem.scales, amplitude, segments,
+        amplitude_component=problem.amplitude_component, coefficients=problem.coefficients, label=problem.label)
+    return continuation(new, first, second, branch.settings if settings is None else settings, **loop)
+
+
+def curve_from(branch: Branch, point, free, bounds, **options) -> Branch:
+    """The curve of ``point``'s kind (LPC, PD or NS) in the parameters ``free`` (names or indices) within
+    ``bounds``, by ``tracking.track`` with the branch's segments (``options`` go there)."""
+    problem = _cycle_problem(branch, point)
+    if point.kind not in CURVES:
+        raise ValueError(f"curves are followed from LPC, PD and NS points, not from {point.kind}")
+    options.setdefault("amplitude_component", problem.amplitude_component)
+    return track(CURVES[point.kind], problem.flow, point.orbit, free, bounds, **options)
