@@ -26,6 +26,8 @@ PERIOD = 11
 """AUTO's PAR index of the period."""
 KINDS = {"FOLD": "LPC", "PERIOD_DOUBLING": "PD"}
 """AUTO's point types by our labels of special points of cycles."""
+EQUILIBRIUM_KINDS = {"FOLD": "LP", "HOPF_BIFURCATION": "H", "BRANCH_POINT": "BP"}
+"""AUTO's point types by our labels of special points of equilibria."""
 
 
 def available() -> bool:
@@ -159,3 +161,30 @@ def wheelset_locus(branch: AutoBranch, kind: str, speed_kmh=(80.0, 220.0), f11_m
     curve = locus(branch, kind, (1, 2), (tuple(kmh_to_ms(v) for v in speed_kmh), tuple(f11_mn)), uzr=uzr, nmx=nmx)
     curve.special = [(name, (ms_to_kmh(v), f)) for name, (v, f) in curve.special]
     return curve
+
+
+def equilibria(func, parameters, free: int, state, bounds, *, tolerance: float = 1e-10, nmx: int = 2000,
+               ds: float = 0.01, dsmax: float = 0.05) -> AutoBranch:
+    """AUTO's branch of equilibria of ``func`` in PAR(``free``) (1-based) from the equilibrium ``state`` at the PARs
+    ``parameters``, within ``bounds`` of PAR(``free``); its labelled folds, Hopf and branch points as
+    (our label, PAR value)."""
+    from bifpy import auto
+
+    values, start = [float(v) for v in parameters], [float(v) for v in state]
+
+    def stpnt(u, par, t):
+        for k, value in enumerate(start):
+            u[k] = value
+        for k, value in enumerate(values):
+            par[k] = value
+
+    settings = dict(ips=auto.IPS_EQUILIBRIUM, ndim=len(start), npar=max(len(values), 1), ilp=1, isp=1, isw=1,
+                    mxbf=10, itmx=9, itnw=7, nwtn=3, jac=1, epsl=tolerance, epsu=tolerance, epss=1e-9, a0=-1e300,
+                    a1=1e300, nmx=nmx, npr=0, ds=ds, dsmin=1e-7, dsmax=dsmax, rl0=bounds[0], rl1=bounds[1])
+    clock = time.perf_counter()
+    result = auto.run(func, stpnt, settings, icu=[free], transpile=True, jac=auto.AUTO_JACOBIAN)
+    seconds = time.perf_counter() - clock
+    points = [p for b in result.branches for p in b.points]
+    special = [(EQUILIBRIUM_KINDS[p.point_type.name], p.parameters[0]) for p in points
+               if p.point_type.name in EQUILIBRIUM_KINDS]
+    return AutoBranch(special, len(points), seconds, {}, settings, func, stpnt)

@@ -17,7 +17,9 @@ Seven groups (subpackages), each importing only from those before it: ``core``, 
   (``settings``), the contract of a problem (``ContinuationProblem``, ``Evaluation``, ``State``: ``problem``) and
   of an event (``Event``, ``ParameterValue``: ``events``), their results (``Branch``, ``Counts``, ``Status``:
   ``results``);
-* ``equilibria``: ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``), with the
+* ``equilibria``: branches of equilibria through the one loop, with their folds, Hopf points and branch
+  points: ``from_equilibrium``, ``EquilibriumProblem``, ``EquilibriumPoint``, ``SpecialEquilibrium``
+  (``branch``); ``follow_equilibrium``, ``locate_hopf``, ``hopf_point_at``, ``HopfPoint`` (``hopf``), with the
   normal form there (``normal_form``);
 * ``periodic``: ``Shooting``, ``PeriodicOrbit`` (``shooting``), symmetric cycles included; branches of cycles,
   ``PeriodicOrbitProblem``, ``Scales``, ``from_hopf``, ``from_orbits``, ``cycle_at`` (``cycles``), their points
@@ -45,6 +47,7 @@ from .dynamics.chaos import ChaosEvidence, chaos_evidence
 from .dynamics.lyapunov import LyapunovSpectrum, lyapunov_exponents, separation_exponent
 from .dynamics.simulation import Ramp, period_on_section, poincare_section, simulate, stepped_ramp
 from .dynamics.sweeps import Grid, PointStatus, SweepResult, sweep
+from .equilibria.branch import EquilibriumPoint, EquilibriumProblem, SpecialEquilibrium, from_equilibrium
 from .equilibria.hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
 from .fields.field import SymbolicVectorField, VectorField
 from .fields.flow import Flow
@@ -53,7 +56,7 @@ from .periodic.cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, 
 from .periodic.shooting import PeriodicOrbit, Shooting
 from .periodic.switching import switch_at_flip, switch_at_symmetry_breaking
 
-__all__ = ["Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ContractError",
+__all__ = ["EquilibriumPoint", "EquilibriumProblem", "SpecialEquilibrium", "from_equilibrium", "Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ContractError",
            "ConvergenceError", "CorrectorFailure", "Counts", "CurvePoint", "CurveScales", "CyclePoint",
            "Evaluation", "Event", "FlipCurveProblem", "Flow", "FoldCurveProblem", "Grid", "HopfPoint",
            "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError", "NumericsError",

@@ -1,0 +1,123 @@
+"""Branches of equilibria through the one loop (``numerics.equilibria.branch``), at the default settings and through
+public names, against closed forms and against AUTO-07p.
+
+The classic: AUTO-07p's demo ``ab``, the first-order exothermic reaction A → B in a stirred tank (Uppal, Ray &
+Poore 1974; Doedel's AUTO manual):
+
+    u₁' = −u₁ + D (1 − u₁) e^{u₂},    u₂' = −u₂ + D B (1 − u₁) e^{u₂} − β u₂,    B = 14, β = 2, D free.
+
+Its equilibria are explicit in u₁: u₂ = B u₁/(1 + β), D = u₁ e^{−u₂}/(1 − u₁); on them f_x has the trace
+T = −2 − β − E + B u₁ and the determinant Δ = (1 + E)(1 + β − B u₁) + B E u₁ with E = u₁/(1 − u₁).  Its folds
+are the zeros of Δ, its Hopf points the zeros of T where Δ > 0: found here by bracketing in u₁, independently of
+the continuation.
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq
+
+from wheelset.numerics import (ContinuationSettings, Kind, SymbolicVectorField, from_equilibrium)
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import auto07p  # noqa: E402
+
+B, BETA = 14.0, 2.0
+BOUNDS = (0.0, 0.2)
+LOCATION = 1e-8
+"""Relative agreement of a located point with the closed form: ten times the loop's location tolerance."""
+
+
+def reactor():
+    u1, u2, D, b, beta = sp.symbols("u1 u2 D B beta")
+    rhs = [-u1 + D * (1 - u1) * sp.exp(u2), -u2 + D * b * (1 - u1) * sp.exp(u2) - beta * u2]
+    return SymbolicVectorField(rhs, [u1, u2], [D, b, beta])
+
+
+def closed_form(b=B, beta=BETA, bounds=BOUNDS):
+    """(folds, Hopf points, neutral saddles): D at the zeros of Δ, and at the zeros of T with Δ > 0 and with
+    Δ < 0, along u₁."""
+    E = lambda u: u / (1 - u)  # noqa: E731
+    trace = lambda u: -2 - beta - E(u) + b * u  # noqa: E731
+    det = lambda u: (1 + E(u)) * (1 + beta - b * u) + b * E(u) * u  # noqa: E731
+    D = lambda u: u * np.exp(-b * u / (1 + beta)) / (1 - u)  # noqa: E731
+    grid = np.linspace(1e-6, 0.99, 20001)
+
+    def roots(g):
+        values = g(grid)
+        return [brentq(g, grid[k], grid[k + 1], xtol=1e-15) for k in np.nonzero(np.diff(np.sign(values)))[0]]
+
+    inside = lambda values: [D(u) for u in values if bounds[0] < D(u) < bounds[1]]  # noqa: E731
+    zeros = roots(trace)
+    return (inside(roots(det)), inside(u for u in zeros if det(u) > 0), inside(u for u in zeros if det(u) < 0))
+
+
+@pytest.fixture(scope="module")
+def branch():
+    return from_equilibrium(reactor(), [0.0, 0.0], [0.0, B, BETA], "D",
+                            ContinuationSettings(bounds=(BOUNDS,)))
+
+
+def test_the_reactor_branch_finds_every_fold_and_hopf_point_of_the_closed_form(branch):
+    folds, hopfs, saddles = closed_form()
+    assert len(folds) == 2 and len(hopfs) == 1 and len(saddles) == 1  # the saddle 3e-5 in D from a fold
+    assert [s.kind for s in branch.special] == [Kind.LP, Kind.LP, Kind.H]
+    assert all(s.converged for s in branch.special)
+    np.testing.assert_allclose(sorted(s.parameter for s in branch.of_kind(Kind.LP)), sorted(folds), rtol=LOCATION)
+    np.testing.assert_allclose(sorted(s.parameter for s in branch.of_kind(Kind.H)), sorted(hopfs), rtol=LOCATION)
+    assert "edge" in branch.message and branch.points[-1].parameter <= BOUNDS[1]
+
+
+def test_the_folds_coefficient_matches_a_second_difference(branch):
+    field = reactor()
+    for fold in branch.of_kind(Kind.LP):
+        A = field.jacobian(fold.state, fold.parameters)
+        q = np.linalg.svd(A)[2][-1]
+        p = np.linalg.svd(A.T)[2][-1]
+        p = p / (p @ q)
+        h = 1e-4
+        second = (field.rhs(fold.state + h * q, fold.parameters) + field.rhs(fold.state - h * q, fold.parameters)
+                  - 2 * field.rhs(fold.state, fold.parameters)) / h ** 2
+        assert fold.coefficient_invariant == pytest.approx(abs(0.5 * p @ second), rel=1e-5)
+
+
+def test_a_neutral_saddle_is_not_a_hopf_point_and_the_normal_form_is_the_textbooks():
+    """ẋ = y, ẏ = β₁ + β₂x + x² + xy: at β₂ = −1 a Hopf point at β₁ = 0 with Re c₁ = ¼ (Guckenheimer & Holmes's
+    a = 1/8) and a fold at β₁ = ¼; at β₂ = +1 a neutral saddle at β₁ = 0 (trace 0, determinant −1)."""
+    x, y, b1, b2 = sp.symbols("x y beta1 beta2")
+    field = SymbolicVectorField([y, b1 + b2 * x + x ** 2 + x * y], [x, y], [b1, b2])
+    settings = ContinuationSettings(bounds=((-1.0, 1.0),))
+    hopf = from_equilibrium(field, [-0.5, 0.0], [-0.5 - 0.25, -1.0], "beta1", settings)
+    located = hopf.of_kind(Kind.H)
+    assert len(located) == 1 and located[0].parameter == pytest.approx(0.0, abs=1e-10)
+    assert located[0].coefficient == pytest.approx(0.25, rel=1e-8)
+    assert [s.parameter for s in hopf.of_kind(Kind.LP)] == pytest.approx([0.25], rel=1e-8)
+    saddle = from_equilibrium(field, [0.3, 0.0], [-0.3 - 0.09, 1.0], "beta1", settings)
+    assert [s.kind for s in saddle.special] == [Kind.LP] and saddle.special[0].parameter == pytest.approx(0.25)
+    assert min(abs(p.parameter) for p in saddle.points) < 0.1, "the branch passes the neutral saddle"
+
+
+def test_a_branch_reports_every_hopf_point_it_passes():
+    """At β = 3 the reactor has no fold and two Hopf points (Δ > 0 at both zeros of T)."""
+    folds, hopfs, saddles = closed_form(beta=3.0, bounds=(0.0, 0.4))
+    assert folds == [] and len(hopfs) == 2 and saddles == []
+    branch = from_equilibrium(reactor(), [0.0, 0.0], [0.0, B, 3.0], "D", ContinuationSettings(bounds=((0.0, 0.4),)))
+    assert [s.kind for s in branch.special] == [Kind.H, Kind.H] and all(s.converged for s in branch.special)
+    np.testing.assert_allclose([s.parameter for s in branch.special], hopfs, rtol=LOCATION)
+
+
+def reactor_for_auto(u, par):
+    e = np.exp(u[1])
+    return [-u[0] + par[0] * (1 - u[0]) * e, -u[1] + par[0] * par[1] * (1 - u[0]) * e - par[2] * u[1]]
+
+
+@pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+@pytest.mark.parametrize("beta, upper", [(BETA, BOUNDS[1]), (3.0, 0.4)])
+def test_auto07p_finds_the_same_folds_and_hopf_points(beta, upper):
+    ours = from_equilibrium(reactor(), [0.0, 0.0], [0.0, B, beta], "D",
+                            ContinuationSettings(bounds=((0.0, upper),))).special
+    theirs = auto07p.equilibria(reactor_for_auto, [0.0, B, beta], 1, [0.0, 0.0], (0.0, upper)).special
+    assert [k for k, _ in theirs] == [s.kind.name for s in ours] and len(ours) >= 2
+    np.testing.assert_allclose([v for _, v in theirs], [s.parameter for s in ours], rtol=1e-6)
