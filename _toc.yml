@@ -11,6 +11,7 @@ parts:
   - file: book/05_cycles
   - file: book/05b_codim2
   - file: book/06_conclusions
+  - file: book/your_own_model
   - file: book/beyond_the_paper
   - file: book/beyond_asymmetric_wear
 - caption: Around the paper

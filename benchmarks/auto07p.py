@@ -62,10 +62,14 @@ class AutoLocus:
 
 
 def periodic_orbits(func, parameters, free: int, times, states, bounds, *, ntst: int = 80, ncol: int = 4,
-                    tolerance: float = 1e-9, stop=None, nmx: int = 3000) -> AutoBranch:
+                    tolerance: float = 1e-9, stop=None, uzr=None, nmx: int = 3000, kinds=None,
+                    ds: float = 0.01) -> AutoBranch:
     """AUTO's branch of cycles of ``func`` in PAR(``free``) (1-based) from one orbit sampled at ``times`` over a
     period (``states``: one row per time), at the PARs ``parameters`` (PAR(1), PAR(2), ...; the period is the
-    last time), within ``bounds`` of PAR(``free``); ``stop``: AUTO's UZSTOP."""
+    last time), within ``bounds`` of PAR(``free``); ``stop``: AUTO's UZSTOP, ``uzr``: its UZR (points labelled
+    where a PAR, the period PAR(11) included, takes given values); ``kinds``: the point types reported, by our
+    labels (default ``KINDS``; ``{"TORUS": "NS", "USER_SPECIFIED_VALUE": "UZ"}`` add tori and user points);
+    ``ds``: AUTO's first step, its sign the direction."""
     from bifpy import auto
 
     values, period = [float(v) for v in parameters], float(times[-1])
@@ -77,19 +81,20 @@ def periodic_orbits(func, parameters, free: int, times, states, bounds, *, ntst:
 
     settings = dict(ips=auto.IPS_PERIODIC_ORBIT, ndim=np.shape(states)[1], npar=PERIOD, ntst=ntst, ncol=ncol,
                     iad=3, ilp=1, isp=2, mxbf=10, iads=1, itmx=9, itnw=7, nwtn=3, jac=1, iid=2, epsl=tolerance,
-                    epsu=tolerance, epss=1e-7, a0=-1e300, a1=1e300, nmx=nmx, npr=0, ds=0.01, dsmin=1e-6,
+                    epsu=tolerance, epss=1e-7, a0=-1e300, a1=1e300, nmx=nmx, npr=0, ds=ds, dsmin=1e-6,
                     dsmax=0.5, rl0=bounds[0], rl1=bounds[1])
     clock = time.perf_counter()
     result = auto.run(func, stpnt, settings, icu=[free, auto.PERIOD_INDEX], dat=(np.asarray(times),
-                      np.asarray(states)), transpile=True, jac=auto.AUTO_JACOBIAN, uzstop=stop)
+                      np.asarray(states)), transpile=True, jac=auto.AUTO_JACOBIAN, uzstop=stop, uzr=uzr)
     seconds = time.perf_counter() - clock
     points = result.branches[0].points
-    special = [(KINDS[p.point_type.name], p.parameters[0], p.all_parameters[PERIOD - 1])
-               for p in points if p.point_type.name in KINDS]
+    kinds = KINDS if kinds is None else kinds
+    special = [(kinds[p.point_type.name], p.parameters[0], p.all_parameters[PERIOD - 1])
+               for p in points if p.point_type.name in kinds]
     labelled = {}
     for p in points:
-        if p.point_type.name in KINDS:
-            labelled.setdefault(KINDS[p.point_type.name], p)
+        if p.point_type.name in kinds:
+            labelled.setdefault(kinds[p.point_type.name], p)
     return AutoBranch(special, len(points), seconds, labelled, settings, func, stpnt)
 
 
@@ -187,4 +192,28 @@ def equilibria(func, parameters, free: int, state, bounds, *, tolerance: float =
     points = [p for b in result.branches for p in b.points]
     special = [(EQUILIBRIUM_KINDS[p.point_type.name], p.parameters[0]) for p in points
                if p.point_type.name in EQUILIBRIUM_KINDS]
-    return AutoBranch(special, len(points), seconds, {}, settings, func, stpnt)
+    labelled = {}
+    for p in points:
+        if p.point_type.name in EQUILIBRIUM_KINDS:
+            labelled.setdefault(EQUILIBRIUM_KINDS[p.point_type.name], p)
+    return AutoBranch(special, len(points), seconds, labelled, settings, func, stpnt)
+
+
+def equilibrium_locus(branch: AutoBranch, kind: str, free: tuple[int, int], bounds, nmx: int = 2000) -> AutoLocus:
+    """The locus in PAR(``free[0]``), PAR(``free[1]``) of AUTO's first ``kind`` ("LP" or "H") point of a branch of
+    equilibria (``equilibria``), in both directions, within ``bounds`` (one pair per PAR); ISW = 2.  Its labelled
+    points as (AUTO's point type, the two PARs)."""
+    from bifpy import auto
+
+    stop = {free[1]: list(bounds[1])}
+    special, count = [], 0
+    clock = time.perf_counter()
+    for direction in (1.0, -1.0):
+        run = dict(branch.settings, nmx=nmx, ds=direction * 0.01, dsmax=0.05, rl0=bounds[0][0], rl1=bounds[0][1])
+        result = auto.restart(branch.func, run, branch.labelled[kind], icu=list(free), isw=2, stpnt=branch.stpnt,
+                              uzstop=stop, transpile=True, jac=auto.AUTO_JACOBIAN)
+        points = [p for b in result.branches for p in b.points]
+        count += len(points)
+        special += [(p.point_type.name, tuple(p.all_parameters[k - 1] for k in free)) for p in points
+                    if p.is_labeled and p.point_type.name not in ("REGULAR", "END_POINT", "USER_SPECIFIED_VALUE")]
+    return AutoLocus(special, count, time.perf_counter() - clock)

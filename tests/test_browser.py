@@ -26,7 +26,7 @@ TOC = yaml.safe_load((ROOT / "_toc.yml").read_text())
 PAGES = [TOC["root"]] + [entry["file"] for part in TOC["parts"] for entry in part["chapters"]]
 SLIDERS = ["book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2"]
 EXERCISES = ["book/toy_model", "book/02_model", "book/03_hopf", "book/04_conicity", "book/05_cycles", "book/05b_codim2",
-             "book/beyond_the_paper"]
+             "book/your_own_model", "book/beyond_the_paper"]
 @pytest.fixture(scope="module")
 def html(built_book):
     return built_book / "html"

@@ -1,16 +1,42 @@
 """Classic systems the library was not written for, at the default settings, through public names only, their
-parameters given by name: Lorenz's (a subcritical Hopf point whose cycles end at a homoclinic orbit) and the
-Brusselator (a supercritical one, its branch ending on the edge of its box)."""
+parameters given by name, against their published values and against AUTO-07p (its cycles started from one of
+ours, since bifpy cannot switch at a Hopf point): Lorenz's (a subcritical Hopf point whose cycles end at a
+homoclinic orbit), the Brusselator (a supercritical one, its branch ending on the edge of its box) and a torus
+bifurcation of cycles known exactly (``examples.exact_torus``).  The reactor of AUTO-07p's demo ``ab`` (folds and
+Hopf points of equilibria, their curves) is in ``test_equilibria.py``, Rössler's flip and flip curve in
+``test_user_model.py``."""
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import sympy as sp
 
 from wheelset import numerics
-from wheelset.numerics import (ContinuationSettings, Flow, PeriodicOrbitProblem, Shooting, Status,
-                               SymbolicVectorField, follow_equilibrium, from_hopf, locate_hopf, simulate)
+from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, PeriodValue, Scales,
+                               Shooting, Status, SymbolicVectorField, follow_equilibrium, from_hopf, from_orbits, locate_hopf,
+                               simulate)
+from wheelset.numerics.fields.examples import exact_torus
 
-USED = ["ContinuationSettings", "Flow", "PeriodicOrbitProblem", "Shooting", "Status", "SymbolicVectorField",
-        "follow_equilibrium", "from_hopf", "locate_hopf", "simulate"]
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+import auto07p  # noqa: E402
+
+USED = ["ContinuationSettings", "Flow", "Kind", "PeriodicOrbitProblem", "PeriodValue", "Scales", "Shooting", "Status",
+        "SymbolicVectorField", "follow_equilibrium", "from_hopf", "from_orbits", "locate_hopf", "simulate"]
+LORENZ_PERIODS = (1.0, 2.0)
+"""Periods at which Lorenz's branch is compared with AUTO-07p's (the parameter alone names no point near the
+homoclinic end, where the period grows without bound)."""
+BRUSSELATOR_PERIODS = (6.5, 7.0)
+needs_auto = pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+
+
+def auto_from(field, point, free: int, bounds, periods, func, ds):
+    """AUTO-07p's branch of cycles from our cycle ``point``, in PAR(``free``), with user points at ``periods``:
+    their (parameter, period)."""
+    run = simulate(field, point.orbit.state, point.parameters, point.period, samples=801, rtol=1e-12, atol=1e-14)
+    theirs = auto07p.periodic_orbits(func, point.parameters, free, run.t, run.y.T, bounds, uzr={11: list(periods)},
+                                     kinds={"USER_SPECIFIED_VALUE": "UZ", "TORUS": "NS"}, ds=ds)
+    return theirs.special
 
 SIGMA, B_LORENZ = 10.0, 8.0 / 3.0
 SPARROW_HOMOCLINIC_R = 13.9266
@@ -21,15 +47,20 @@ def test_only_public_names_are_used():
     assert set(USED) <= set(numerics.__all__)
 
 
+def lorenz_field():
+    x, y, z, s, r, b = sp.symbols("x y z sigma r b")
+    return SymbolicVectorField([s * (y - x), r * x - y - x * z, x * y - b * z], (x, y, z), (s, r, b))
+
+
 @pytest.fixture(scope="module")
 def lorenz():
-    x, y, z, s, r, b = sp.symbols("x y z sigma r b")
-    field = SymbolicVectorField([s * (y - x), r * x - y - x * z, x * y - b * z], (x, y, z), (s, r, b))
+    field = lorenz_field()
     p = [SIGMA, 20.0, B_LORENZ]
     e = np.sqrt(B_LORENZ * (20.0 - 1))
     hopf = locate_hopf(field, follow_equilibrium(field, [e, e, 19.0], p), p, "r", (20.0, 30.0))
     problem = PeriodicOrbitProblem.for_hopf(Shooting(Flow(field), 4), hopf)
-    return hopf, from_hopf(problem, hopf, ContinuationSettings(bounds=((10.0, 30.0),)))
+    events = [PeriodValue(T) for T in LORENZ_PERIODS]
+    return hopf, from_hopf(problem, hopf, ContinuationSettings(bounds=((10.0, 30.0),)), events=events)
 
 
 def test_lorenz_hopf_point_is_exact_and_subcritical(lorenz):
@@ -56,7 +87,8 @@ def brusselator():
     p = [1.0, 1.5]
     hopf = locate_hopf(field, follow_equilibrium(field, [1.0, 1.5], p), p, "B", (1.5, 3.0))
     problem = PeriodicOrbitProblem.for_hopf(Shooting(Flow(field)), hopf)
-    return field, hopf, from_hopf(problem, hopf, ContinuationSettings(bounds=((1.5, 3.0),)))
+    events = [PeriodValue(T) for T in BRUSSELATOR_PERIODS]
+    return field, hopf, from_hopf(problem, hopf, ContinuationSettings(bounds=((1.5, 3.0),)), events=events)
 
 
 def test_brusselator_cycles_start_at_the_defaults_and_end_on_the_box(brusselator):
@@ -69,3 +101,73 @@ def test_brusselator_cycles_start_at_the_defaults_and_end_on_the_box(brusselator
     last = branch.points[-1]
     run = simulate(field, last.orbit.state, last.orbit.parameters, last.period, samples=2, rtol=1e-12, atol=1e-14)
     assert run.y[:, -1] == pytest.approx(last.orbit.state, abs=1e-7)
+
+
+def compare_user_points(ours, theirs):
+    """Our UZ points (parameter, period) against AUTO-07p's, in the order of the period, to 1e-6 relative."""
+    ours = sorted((s.period, s.parameter) for s in ours)
+    theirs = sorted((period, value) for kind, value, period in theirs if kind == "UZ")
+    assert len(ours) == len(theirs) >= 2
+    np.testing.assert_allclose(theirs, ours, rtol=1e-6)
+
+
+@needs_auto
+def test_auto07p_has_lorenz_cycles_at_the_same_parameters_for_the_same_periods(lorenz):
+    _, branch = lorenz
+    assert [s.kind for s in branch.of_kind(Kind.UZ)] == [Kind.UZ, Kind.UZ]
+
+    def func(u, par):
+        return [par[0] * (u[1] - u[0]), par[1] * u[0] - u[1] - u[0] * u[2], u[0] * u[1] - par[2] * u[2]]
+
+    start = branch.points[2]
+    theirs = auto_from(lorenz_field(), start, 2, (10.0, 30.0), LORENZ_PERIODS, func, ds=-0.01)
+    compare_user_points(branch.of_kind(Kind.UZ), theirs)
+
+
+@needs_auto
+def test_auto07p_has_brusselator_cycles_at_the_same_parameters_for_the_same_periods(brusselator):
+    field, _, branch = brusselator
+
+    def func(u, par):
+        return [par[0] - (par[1] + 1) * u[0] + u[0] ** 2 * u[1], par[1] * u[0] - u[0] ** 2 * u[1]]
+
+    theirs = auto_from(field, branch.points[2], 2, (1.5, 3.0), BRUSSELATOR_PERIODS, func, ds=0.01)
+    compare_user_points(branch.of_kind(Kind.UZ), theirs)
+
+
+@pytest.fixture(scope="module")
+def torus():
+    """``examples.exact_torus``: the cycle ρ = 1, Z = 0 of period 2π for every μ, its transverse multipliers
+    e^{2π(μ ± iν)}: a torus bifurcation exactly at μ = 0, with rotation number ν."""
+    field = exact_torus(-1.0, 0.3)
+    flow = Flow(field)
+    shooting = Shooting(flow, 2)
+    first, second = (shooting.correct(np.array([1.0, 0.0, 0.0]), 2 * np.pi, [mu]) for mu in (-0.3, -0.29))
+    problem = PeriodicOrbitProblem(shooting, first.parameters, "mu", Scales(1.0, 2 * np.pi, 0.1))
+    return field, from_orbits(problem, first, second, ContinuationSettings(bounds=((-0.3, 0.3),)))
+
+
+def test_the_torus_bifurcation_is_where_it_is_exactly(torus):
+    _, branch = torus
+    [ns] = branch.of_kind(Kind.NS)
+    assert ns.converged and ns.parameter == pytest.approx(0.0, abs=1e-9)
+    assert ns.period == pytest.approx(2 * np.pi, rel=1e-9)
+    pair = ns.multipliers[np.argmax(ns.multipliers.imag)]
+    assert abs(pair) == pytest.approx(1.0, abs=1e-6) and np.angle(pair) == pytest.approx(2 * np.pi * 0.3, rel=1e-6)
+
+
+@needs_auto
+def test_auto07p_finds_the_same_torus_bifurcation(torus):
+    field, branch = torus
+
+    def func(u, par):
+        rho = np.sqrt(u[0] ** 2 + u[1] ** 2)
+        c, s, a, b = u[0] / rho, u[1] / rho, rho - 1, u[2]
+        growth = par[0] - (a ** 2 + b ** 2)
+        adot, bdot = growth * a - 0.3 * b, growth * b + 0.3 * a
+        return [adot * c - (1 + a) * s, adot * s + (1 + a) * c, bdot]
+
+    theirs = auto_from(field, branch.points[2], 1, (-0.3, 0.3), (), func, ds=0.01)
+    [(kind, mu, period)] = [row for row in theirs if row[0] == "NS"]
+    [ns] = branch.of_kind(Kind.NS)
+    assert mu == pytest.approx(ns.parameter, abs=1e-6) and period == pytest.approx(ns.period, rel=1e-6)

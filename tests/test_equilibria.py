@@ -19,7 +19,8 @@ import pytest
 import sympy as sp
 from scipy.optimize import brentq
 
-from wheelset.numerics import (ContinuationSettings, Kind, SymbolicVectorField, from_equilibrium)
+from wheelset.numerics import ContinuationSettings, Kind, SymbolicVectorField, curve_from, from_equilibrium
+from wheelset.numerics.fields.examples import planar_lyapunov
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import auto07p  # noqa: E402
@@ -121,3 +122,76 @@ def test_auto07p_finds_the_same_folds_and_hopf_points(beta, upper):
     theirs = auto07p.equilibria(reactor_for_auto, [0.0, B, beta], 1, [0.0, 0.0], (0.0, upper)).special
     assert [k for k, _ in theirs] == [s.kind.name for s in ours] and len(ours) >= 2
     np.testing.assert_allclose([v for _, v in theirs], [s.parameter for s in ours], rtol=1e-6)
+
+
+# --- the reactor in two parameters (D, β) --------------------------------------------------------------------
+
+TWO_PARAMETER_BOX = ((0.0, 0.2), (0.0, 5.0))
+AUTO_NAMES = {"BOGDANOV_TAKENS": Kind.BT, "CUSP": Kind.CP, "GENERALIZED_HOPF": Kind.GH, "ZERO_HOPF": Kind.ZH}
+"""AUTO-07p's point types on loci of equilibria by our kinds (AUTO's FOLD of a fold locus is its turning point)."""
+
+
+def on_fold_curve(u):
+    """(D, β) of the fold at u₁ = ``u`` (Δ = 0 solved for β; module docstring)."""
+    beta = B * u * (1 - u) - 1
+    return u * np.exp(-B * u / (1 + beta)) / (1 - u), beta
+
+
+def on_hopf_curve(u):
+    """(D, β) of the Hopf point (or neutral saddle) at u₁ = ``u`` (T = 0 solved for β)."""
+    beta = B * u - 2 - u / (1 - u)
+    return u * np.exp(-B * u / (1 + beta)) / (1 - u), beta
+
+
+def planar_first_lyapunov(u):
+    """Guckenheimer & Holmes's a of the planar reactor at the Hopf point with u₁ = ``u`` (``examples.planar_lyapunov``,
+    a formula independent of the library's normal form)."""
+    D, beta = on_hopf_curve(u)
+    return planar_lyapunov(reactor(), [u, B * u / (1 + beta)], [D, B, beta])
+
+
+@pytest.fixture(scope="module")
+def reactor_curves(branch):
+    first_fold, _, hopf = branch.special
+    return (curve_from(branch, first_fold, ("D", "beta"), TWO_PARAMETER_BOX),
+            curve_from(branch, hopf, ("D", "beta"), TWO_PARAMETER_BOX))
+
+
+def test_the_reactors_fold_and_hopf_curves_are_the_closed_forms(reactor_curves):
+    fold_curve, hopf_curve = reactor_curves
+    widths = np.diff(TWO_PARAMETER_BOX).ravel()
+    for curve, closed in ((fold_curve, on_fold_curve), (hopf_curve, on_hopf_curve)):
+        expected = np.array([closed(u) for u in curve.column("state")[:, 0]])
+        # on the curve to the corrector's tolerance: 1e-9 of the box in the curve's metric
+        assert np.all(np.abs(curve.column("free") - expected) <= 1e-8 * widths)
+    # BT where both hold, B u²(1 − u) = 1; the cusp where the fold curve's β(u₁) turns, u₁ = ½
+    bt = [brentq(lambda u: B * u ** 2 * (1 - u) - 1, *bracket) for bracket in ((0.1, 0.6), (0.6, 0.99))]
+    expected = {Kind.BT: sorted(on_fold_curve(u) for u in bt), Kind.CP: [(np.exp(-2.0), B / 4 - 1)]}
+    assert sorted(s.kind.label for s in fold_curve.special) == ["BT", "BT", "CP"]
+    for kind, points in expected.items():
+        np.testing.assert_allclose(sorted(tuple(s.free) for s in fold_curve.of_kind(kind)), points, rtol=LOCATION)
+    [hopf_bt] = hopf_curve.of_kind(Kind.BT)
+    np.testing.assert_allclose(hopf_bt.free, expected[Kind.BT][0], rtol=LOCATION)
+
+
+def test_the_reactors_generalised_hopf_point_is_where_the_planar_formula_vanishes(reactor_curves):
+    _, hopf_curve = reactor_curves
+    [gh] = hopf_curve.of_kind(Kind.GH)
+    u = brentq(planar_first_lyapunov, gh.state[0] - 1e-3, gh.state[0] + 1e-3, xtol=1e-14)
+    np.testing.assert_allclose(gh.free, on_hopf_curve(u), rtol=LOCATION)
+    assert gh.converged and gh.coefficient > 0
+
+
+@pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+def test_auto07p_finds_the_same_codimension_two_points(branch, reactor_curves):
+    """AUTO-07p's loci (ISW = 2 from its own LP and H) label the same points; its GH lies 6e-6 (relative) from
+    where the planar formula puts it, ours within 1e-8 (the test above), so the GH is compared at 1e-5."""
+    start = auto07p.equilibria(reactor_for_auto, [0.0, B, BETA], 1, [0.0, 0.0], BOUNDS)
+    for curve, kind in zip(reactor_curves, ("LP", "H")):
+        locus = auto07p.equilibrium_locus(start, kind, (1, 3), TWO_PARAMETER_BOX)
+        theirs = sorted(((AUTO_NAMES[name], where) for name, where in locus.special if name in AUTO_NAMES),
+                        key=lambda row: row[1])
+        ours = sorted(((s.kind, tuple(s.free)) for s in curve.special), key=lambda row: row[1])
+        assert [k for k, _ in theirs] == [k for k, _ in ours]
+        for (kind_, a), (_, b) in zip(theirs, ours):
+            np.testing.assert_allclose(a, b, rtol=1e-5 if kind_ is Kind.GH else 1e-6)

@@ -15,7 +15,7 @@ import pytest
 
 BOOK = Path(__file__).resolve().parents[1] / "book"
 PAGES = ["01_introduction", "02_model", "toy_model", "03_hopf", "04_conicity", "05_cycles", "05b_codim2",
-         "06_conclusions", "beyond_the_paper", "beyond_asymmetric_wear",
+         "06_conclusions", "your_own_model", "beyond_the_paper", "beyond_asymmetric_wear",
          "explorer", "recovering_table1", "table1_soft_directions", "errata", "performance", "reproduction_report"]
 LETTER = r"A-Za-zÀ-ÿα-ωΑ-Ω"
 

@@ -26,11 +26,16 @@ Seven groups (subpackages), each importing only from those before it: ``core``, 
   (``CyclePoint``, ``SpecialCycle``, ``CurvePoint``, ``SpecialCurvePoint``: ``cycle_points``) and events
   (``cycle_events``); branch switching at flips and pitchforks (``switching``); their normal forms
   (``periodic_normal_form``);
-* ``codim2``: curves of bifurcations of cycles, ``FoldCurveProblem``, ``FlipCurveProblem``, ``CurveScales``
+* ``codim2``: curves of folds and Hopf points of equilibria, with their Bogdanov–Takens, cusp, fold–Hopf,
+  generalised Hopf and double Hopf points: ``equilibrium_curve``, ``FoldCurveOfEquilibria``,
+  ``HopfCurveOfEquilibria``, ``EquilibriumCurvePoint``, ``SpecialEquilibriumCurvePoint``
+  (``equilibrium_curves``); curves of bifurcations of cycles, ``FoldCurveProblem``, ``FlipCurveProblem``, ``CurveScales``
   (``curves``), ``TorusCurveProblem`` (``torus``), ``track`` (``tracking``); restarts from a branch's special
   point, reusing what the branch knows: ``branch_from``, ``curve_from`` (``restart``).
 """
 from .codim2.curves import CurveScales, FlipCurveProblem, FoldCurveProblem
+from .codim2.equilibrium_curves import (EquilibriumCurvePoint, FoldCurveOfEquilibria, HopfCurveOfEquilibria,
+                                         SpecialEquilibriumCurvePoint, equilibrium_curve)
 from .codim2.restart import branch_from, curve_from
 from .codim2.torus import TorusCurveProblem
 from .codim2.tracking import track
@@ -51,16 +56,18 @@ from .equilibria.branch import EquilibriumPoint, EquilibriumProblem, SpecialEqui
 from .equilibria.hopf import HopfPoint, follow_equilibrium, hopf_point_at, locate_hopf
 from .fields.field import SymbolicVectorField, VectorField
 from .fields.flow import Flow
+from .periodic.cycle_events import PeriodValue
 from .periodic.cycle_points import CurvePoint, CyclePoint, SpecialCurvePoint, SpecialCycle
 from .periodic.cycles import PeriodicOrbitProblem, Scales, cycle_at, from_hopf, from_orbits
 from .periodic.shooting import PeriodicOrbit, Shooting
 from .periodic.switching import switch_at_flip, switch_at_symmetry_breaking
 
-__all__ = ["EquilibriumPoint", "EquilibriumProblem", "SpecialEquilibrium", "from_equilibrium", "Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ContractError",
+__all__ = ["EquilibriumCurvePoint", "FoldCurveOfEquilibria", "HopfCurveOfEquilibria", "SpecialEquilibriumCurvePoint",
+           "equilibrium_curve", "EquilibriumPoint", "EquilibriumProblem", "SpecialEquilibrium", "from_equilibrium", "Branch", "ChaosEvidence", "ContinuationProblem", "ContinuationSettings", "ContractError",
            "ConvergenceError", "CorrectorFailure", "Counts", "CurvePoint", "CurveScales", "CyclePoint",
            "Evaluation", "Event", "FlipCurveProblem", "Flow", "FoldCurveProblem", "Grid", "HopfPoint",
            "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError", "NumericsError",
-           "ParameterValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
+           "ParameterValue", "PeriodValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError",
            "State", "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError",
            "UserKind", "VectorField", "branch_from", "chaos_evidence", "continuation", "curve_from", "cycle_at",

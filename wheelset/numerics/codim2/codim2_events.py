@@ -213,8 +213,11 @@ def torus_curve_events() -> tuple:
     return (TorusResonance(Kind.R1, 1.0), TorusResonance(Kind.R2, -1.0), FoldOnTorus(), FlipOnTorus()) + _turning()
 
 
-def merge_turning_points(special, tolerance: float = 1e-4) -> list:
-    """Drop a TP that coincides with another codimension-2 point (at a cusp both parameters turn at once)."""
+def merge_turning_points(special, tolerance: float = 1e-4, scale=None) -> list:
+    """Drop a TP that coincides with another codimension-2 point (at a cusp both parameters turn at once): within
+    ``tolerance`` of it relative to its parameters, or, with ``scale`` (one size per free parameter), relative to
+    those sizes (for points at a parameter's zero)."""
     others = [s for s in special if s.kind is not Kind.TP]
     return [s for s in special if s.kind is not Kind.TP or not any(
-        np.all(np.abs(np.asarray(s.free) - o.free) <= tolerance * np.maximum(np.abs(o.free), 1e-12)) for o in others)]
+        np.all(np.abs(np.asarray(s.free) - o.free) <= tolerance * (np.maximum(np.abs(o.free), 1e-12) if scale is None
+                                                                    else np.asarray(scale))) for o in others)]

@@ -1,11 +1,12 @@
-"""Restarts from a computed branch of cycles (AUTO's ``IRS``, BifurcationKit's ``continuation(br, ind)``): the
-branch keeps the problem it continued (``Branch.source``), so a new branch or curve from one of its special
-points needs only what is new.
+"""Restarts from a computed branch (AUTO's ``IRS``, BifurcationKit's ``continuation(br, ind)``): the branch keeps
+the problem it continued (``Branch.source``), so a new branch or curve from one of its special points needs only
+what is new.
 
 * ``branch_from(branch, point)``: at a flip (PD) the period-2 cycles, at a symmetry-breaking pitchfork (SBP) the
   asymmetric ones (``switching``), with the branch's flow, free parameter, scales, segments and settings;
-* ``curve_from(branch, point, free, bounds)``: the curve of the point's kind (LPC, PD, NS) in two parameters
-  (``tracking.track``).
+* ``curve_from(branch, point, free, bounds)``: the curve of the point's kind in two parameters: of an LPC, PD or
+  NS point of cycles (``tracking.track``), of an LP or H point of a branch of equilibria
+  (``equilibrium_curves.equilibrium_curve``).
 """
 from __future__ import annotations
 
@@ -14,9 +15,11 @@ import numpy as np
 from ..continuation.palc import continuation
 from ..continuation.results import Branch
 from ..core.kinds import Kind
+from ..equilibria.branch import EquilibriumProblem
 from ..periodic.cycles import PeriodicOrbitProblem
 from ..periodic.switching import switch_at_flip, switch_at_symmetry_breaking
 from .curves import FlipCurveProblem, FoldCurveProblem
+from .equilibrium_curves import equilibrium_curve
 from .torus import TorusCurveProblem
 from .tracking import track
 
@@ -30,12 +33,13 @@ SWITCH_FRACTION = 0.1
 times a first cycle from a Hopf point at the default scales)."""
 
 
-def _cycle_problem(branch: Branch, point) -> PeriodicOrbitProblem:
+def _source(branch: Branch, point, kinds: tuple):
     problem = branch.source
-    if not isinstance(problem, PeriodicOrbitProblem):
-        raise TypeError(f"a restart needs a branch of cycles continued by this library (its source a "
-                        f"PeriodicOrbitProblem), got one of {type(problem).__name__}")
-    if point not in branch.special:
+    if not isinstance(problem, kinds):
+        names = " or ".join(kind.__name__ for kind in kinds)
+        raise TypeError(f"a restart needs a branch continued by this library (its source a {names}), got one of "
+                        f"{type(problem).__name__}")
+    if not any(point is s for s in branch.special):
         raise ValueError(f"the point {point!r:.80} is not a special point of this branch")
     return problem
 
@@ -47,7 +51,7 @@ def branch_from(branch: Branch, point, settings=None, amplitude: float | None = 
     ``amplitude`` is the first step's size in the state's units (default ``SWITCH_FRACTION`` of the branch's
     state scale); ``settings`` and ``segments`` default to the branch's; ``loop`` goes to ``palc.continuation``.
     """
-    problem = _cycle_problem(branch, point)
+    problem = _source(branch, point, (PeriodicOrbitProblem,))
     switches = {Kind.PD: switch_at_flip, Kind.SBP: switch_at_symmetry_breaking}
     if point.kind not in switches:
         raise ValueError(f"a new branch of cycles starts at a PD or an SBP point, not at {point.kind}; "
@@ -61,9 +65,12 @@ def branch_from(branch: Branch, point, settings=None, amplitude: float | None = 
 
 
 def curve_from(branch: Branch, point, free, bounds, **options) -> Branch:
-    """The curve of ``point``'s kind (LPC, PD or NS) in the parameters ``free`` (names or indices) within
-    ``bounds``, by ``tracking.track`` with the branch's segments (``options`` go there)."""
-    problem = _cycle_problem(branch, point)
+    """The curve of ``point``'s kind in the parameters ``free`` (names or indices) within ``bounds``: of an LPC,
+    PD or NS point by ``tracking.track`` with the branch's segments, of an LP or H point of equilibria by
+    ``equilibrium_curve`` (``options`` go there)."""
+    problem = _source(branch, point, (PeriodicOrbitProblem, EquilibriumProblem))
+    if isinstance(problem, EquilibriumProblem):
+        return equilibrium_curve(problem.field, point, free, bounds, **options)
     if point.kind not in CURVES:
         raise ValueError(f"curves are followed from LPC, PD and NS points, not from {point.kind}")
     options.setdefault("amplitude_component", problem.amplitude_component)

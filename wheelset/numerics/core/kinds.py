@@ -30,6 +30,10 @@ class Kind(Enum):
     PDNS = ("PDNS", "flip–Neimark–Sacker")
     TP = ("TP", "turning point of a curve in one of its parameters")
     GH = ("GH", "generalised Hopf (Bautin) point: the first Lyapunov coefficient vanishes")
+    BT = ("BT", "Bogdanov–Takens point: a double zero eigenvalue of an equilibrium")
+    CP = ("CP", "cusp of equilibria: the fold coefficient vanishes on a fold curve")
+    ZH = ("ZH", "fold–Hopf (zero–Hopf) point: a zero eigenvalue and a pair ±iω")
+    HH = ("HH", "double Hopf point: two pairs of eigenvalues on the imaginary axis")
     UZ = ("UZ", "a user-chosen value of a free parameter (AUTO's UZR)")
 
     def __init__(self, label: str, description: str):

@@ -30,7 +30,7 @@ from ..continuation.palc import continuation
 from ..continuation.problem import ContinuationProblem, Evaluation, free_position
 from ..continuation.results import Branch, Special
 from ..continuation.settings import ContinuationSettings
-from ..core.checks import vector
+from ..core.checks import positive, vector
 from ..core.errors import CorrectorFailure, StartError
 from ..core.kinds import Kind
 from ..fields.tensors import contract
@@ -132,15 +132,16 @@ class EquilibriumProblem(ContinuationProblem):
     """Equilibria ``f(x, p) = 0`` of ``field`` with the parameter ``parameter`` (a name or an index) free.
 
     ``u = (x, α)``; an evaluation's ``data`` is ``f_x``.  The other entries of the parameter vector stay at
-    ``parameters``.
+    ``parameters``.  ``parameter_scale`` is the size of a unit of arclength in ``α`` (``from_equilibrium`` makes it
+    the width of the settings' box, so that a parameter in newtons weighs as one in m/s).
     """
 
-    def __init__(self, field, parameters, parameter):
+    def __init__(self, field, parameters, parameter, parameter_scale: float = 1.0):
         self.field = field
         self.parameter_index = field.parameter_index(parameter)
         self.parameters = vector(parameters, len(field.parameter_names), "parameters")
         self.free = (field.dim,)
-        self.weights = np.ones(field.dim + 1)
+        self.weights = np.append(np.ones(field.dim), 1.0 / positive(parameter_scale, "parameter_scale") ** 2)
 
     def split(self, u) -> tuple[np.ndarray, np.ndarray]:
         """``(x, p)`` of ``u``: the state and the full parameter vector."""
@@ -210,8 +211,10 @@ class EquilibriumProblem(ContinuationProblem):
 def from_equilibrium(field, state, parameters, parameter, settings: ContinuationSettings | None = None,
                      direction: float = 1.0, **loop) -> Branch:
     """The branch of equilibria through the one near ``state`` at ``parameters``, ``parameter`` (a name or an
-    index) free, continued towards increasing parameter (``direction`` > 0) or decreasing; ``loop`` goes to
-    ``continuation`` (``events``, ``stop``, ``progress``, …)."""
+    index) free, continued towards increasing parameter (``direction`` > 0) or decreasing, within the box of
+    ``settings.bounds``, whose width is the parameter's scale; ``loop`` goes to ``continuation`` (``events``,
+    ``stop``, ``progress``, …)."""
     settings = ContinuationSettings() if settings is None else settings
-    problem = EquilibriumProblem(field, parameters, parameter)
+    scale = float(settings.bounds[0][1] - settings.bounds[0][0]) if settings.bounds else 1.0
+    problem = EquilibriumProblem(field, parameters, parameter, scale)
     return continuation(problem, *problem.start(state, settings, direction), settings, **loop)

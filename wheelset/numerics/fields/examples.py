@@ -9,7 +9,9 @@
 * ``planar_hopf``: ẋ = rx − ωy + f(x, y), ẏ = ωx + ry + g(x, y) with quadratic and cubic f, g: the Hopf point
   at r = 0 has, by Guckenheimer & Holmes's formula (their eq. 3.4.11, derived by hand, independently of the
   general normal-form formula), a = [f_xxx + f_xyy + g_xxy + g_yyy]/16 + [f_xy(f_xx + f_yy) − g_xy(g_xx + g_yy)
-  − f_xx g_xx + f_yy g_yy]/(16ω), the coefficient of ṙ = a r³ in polar coordinates, and MATCONT's Re c1 = 2a.
+  − f_xx g_xx + f_yy g_yy]/(16ω), the coefficient of ṙ = a r³ in polar coordinates, and MATCONT's Re c1 = 2a;
+  ``planar_lyapunov`` applies the same formula to any planar field at a Hopf point, in the eigenbasis of its
+  Jacobian (where it reads [[0, −ω], [ω, 0]]): a check of a located generalised Hopf point by a second formula.
 * ``ToyHunting``: ẋ = xg − yw, ẏ = yg + xw with g = μ + ℓ1ρ + ℓ2ρ² − ρ³, w = ω + kρ, ρ = x² + y², the toy of
   the book's interlude: every cycle, fold, multiplier and period in closed form (its docstring).
 * ``lorenz``: Lorenz's system ẋ = σ(y − x), ẏ = x(ρ − z) − y, ż = xy − βz, whose divergence is the constant
@@ -38,9 +40,10 @@ import sympy as sp
 from scipy.integrate import simpson
 
 from .field import SymbolicVectorField
+from .tensors import contract
 
 __all__ = ["MONOMIALS", "ToyHunting", "Z2Pitchfork", "exact_cusp", "exact_flip", "exact_fold", "exact_torus",
-           "half_twist", "lorenz", "planar_hopf", "stuart_landau"]
+           "half_twist", "lorenz", "planar_hopf", "planar_lyapunov", "stuart_landau"]
 
 x, y, z = sp.symbols("x y z")
 
@@ -123,11 +126,32 @@ def planar_hopf(omega: float, f_coefficients, g_coefficients) -> tuple[SymbolicV
     def d(expression, *variables):
         return float(sp.diff(expression, *variables).subs({x: 0, y: 0}))
 
-    a = ((d(f, x, x, x) + d(f, x, y, y) + d(g, x, x, y) + d(g, y, y, y)) / 16
-         + (d(f, x, y) * (d(f, x, x) + d(f, y, y)) - d(g, x, y) * (d(g, x, x) + d(g, y, y))
-            - d(f, x, x) * d(g, x, x) + d(f, y, y) * d(g, y, y)) / (16 * omega))
     field = SymbolicVectorField([r * x - omega * y + f, omega * x + r * y + g], (x, y), (r,))
-    return field, a
+    return field, _guckenheimer_holmes(lambda i, *axes: d((f, g)[i], *[(x, y)[k] for k in axes]), omega)
+
+
+def _guckenheimer_holmes(d, omega: float) -> float:
+    """Guckenheimer & Holmes's a (their eq. 3.4.11) from ``d(i, *axes)``, the derivative of component ``i`` along
+    the axes (0 for x, 1 for y) at the Hopf point, in coordinates where the Jacobian is [[0, −ω], [ω, 0]]."""
+    return ((d(0, 0, 0, 0) + d(0, 0, 1, 1) + d(1, 0, 0, 1) + d(1, 1, 1, 1)) / 16
+            + (d(0, 0, 1) * (d(0, 0, 0) + d(0, 1, 1)) - d(1, 0, 1) * (d(1, 0, 0) + d(1, 1, 1))
+               - d(0, 0, 0) * d(1, 0, 0) + d(0, 1, 1) * d(1, 1, 1)) / (16 * omega))
+
+
+def planar_lyapunov(field, state, parameters) -> float:
+    """Guckenheimer & Holmes's a of a planar ``field`` at a Hopf point ``state`` (MATCONT's Re c1 = 2a), in the
+    eigenbasis ``P = [Re q, −Im q]`` of its Jacobian, from the field's derivative tensors."""
+    A = field.jacobian(state, parameters)
+    values, vectors = np.linalg.eig(A)
+    k = int(np.argmax(values.imag))
+    P = np.column_stack([vectors[:, k].real, -vectors[:, k].imag])
+    inverse = np.linalg.inv(P)
+    tensors = {order: field.derivative(state, parameters, order) for order in (2, 3)}
+
+    def d(i, *axes):
+        return float((inverse @ contract(tensors[len(axes)], *(P[:, a] for a in axes)))[i])
+
+    return _guckenheimer_holmes(d, float(values[k].imag))
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,10 @@ On a branch of symmetric cycles (``shooting``: half a period, ``H = S Φ(T/2)``)
 * ``NeimarkSacker`` on the eigenvalues of ``H``.  A flip of a symmetric cycle
   (``M = H²`` through −1) needs ``H``'s pair at ±i: codimension 2, not watched.
 
+On any branch of cycles, ``PeriodValue`` (UZ) marks where the period takes a chosen value (AUTO's UZR on
+PAR(11)): a point to compare with another code along a branch whose period grows without bound (towards a
+homoclinic orbit), where the parameter alone does not name a point.
+
 Each needs a ``problem.CycleProblem`` (``flow`` and ``orbit(evaluation)``); the generic
 ``events.BranchPoint`` completes a branch's events.
 """
@@ -32,10 +36,11 @@ from dataclasses import replace
 import numpy as np
 
 from ..continuation.events import Event, normalised_determinant
+from ..core.checks import positive
 from ..core.kinds import Kind
 from .periodic_normal_form import flip_coefficients, fold_coefficient
 
-__all__ = ["Fold", "NeimarkSacker", "PeriodDoubling", "SymmetryBreaking", "complex_pairs", "without"]
+__all__ = ["Fold", "NeimarkSacker", "PeriodDoubling", "PeriodValue", "SymmetryBreaking", "complex_pairs", "without"]
 
 CRITICAL_TOLERANCE = 1e-6
 """How close to its critical value (−1 for PD and SBP) the multiplier of a located point must be."""
@@ -166,3 +171,16 @@ class SymmetryBreaking(Event):
         """Marks the point not converged unless an eigenvalue of H lies within ``CRITICAL_TOLERANCE`` of −1."""
         return confirm_multiplier(located, problem.orbit(located.state.evaluation).half_multipliers, -1.0,
                                   "eigenvalue of the half-period map")
+
+
+class PeriodValue(Event):
+    """UZ: the period equals ``value`` (a full period, also for a symmetric cycle continued over half of one)."""
+
+    kind = Kind.UZ
+
+    def __init__(self, value: float):
+        self.target = positive(value, "value", "time units")
+
+    def value(self, problem, state) -> float:
+        """The period minus the chosen one."""
+        return float(problem.orbit(state.evaluation).period - self.target)

@@ -66,16 +66,17 @@ def _initial_amplitude(value, component: int) -> float:
 
 
 RELATIVE_AMPLITUDE = 1e-2
-"""The default first cycle from a Hopf point: this fraction of the equilibrium's size (its largest component, at
-least 1), so that it suits an equilibrium far from the origin as well as one at it."""
+"""The default first cycle from a Hopf point: this fraction of the equilibrium's size in the component the
+amplitude is measured in (at least 1), so that it suits an equilibrium far from the origin as well as one at it,
+and a component of order one beside a large one (the reactor's conversion beside its temperature)."""
 
 START_TOLERANCE, START_ITERATIONS = 1e-9, 20
 """Newton's tolerance (in the continuation's weighted norm) and its iterations for a branch's first points."""
 
 
-def first_amplitude(hopf) -> float:
-    """The default first amplitude at ``hopf``: ``RELATIVE_AMPLITUDE`` · max(1, ‖x_H‖∞)."""
-    return RELATIVE_AMPLITUDE * max(1.0, float(np.abs(hopf.state).max()))
+def first_amplitude(hopf, component: int = 0) -> float:
+    """The default first amplitude at ``hopf``, in state ``component``: ``RELATIVE_AMPLITUDE`` · max(1, |x_H,c|)."""
+    return RELATIVE_AMPLITUDE * max(1.0, float(abs(hopf.state[component])))
 
 
 @dataclass(frozen=True)
@@ -145,11 +146,11 @@ class PeriodicOrbitProblem(ContinuationProblem):
         ω and parameter.
 
         The first cycle's amplitude (in component ``amplitude_component``) is ``initial_amplitude``, by default
-        ``RELATIVE_AMPLITUDE`` times the size of the equilibrium (``first_amplitude``).  The states are weighed
+        ``RELATIVE_AMPLITUDE`` times the size of the equilibrium in that component (``first_amplitude``).  The states are weighed
         by 100 times the first cycle's size in each component, the period by 2π/ω and the parameter by its value.
         """
         component = options.get("amplitude_component", 0)
-        initial_amplitude = (first_amplitude(hopf) if initial_amplitude is None
+        initial_amplitude = (first_amplitude(hopf, component) if initial_amplitude is None
                              else _initial_amplitude(initial_amplitude, component))
         if scales is None:
             q = hopf.normal_form.q
@@ -266,7 +267,8 @@ class PeriodicOrbitProblem(ContinuationProblem):
         """The two cycles at distances ``amplitude`` and twice that from ``hopf`` along its normal form's
         prediction, each corrected with the parameter free (``hopf_cycle``)."""
         if amplitude is None:
-            amplitude = first_amplitude(hopf) if self.initial_amplitude is None else self.initial_amplitude
+            amplitude = (first_amplitude(hopf, self.amplitude_component) if self.initial_amplitude is None
+                         else self.initial_amplitude)
         if self.shooting.symmetry is not None:
             check_symmetry(self.flow, self.shooting.symmetry, hopf.parameters)
             q = hopf.normal_form.q
