@@ -75,7 +75,8 @@ START_TOLERANCE, START_ITERATIONS = 1e-9, 20
 
 
 def first_amplitude(hopf, component: int = 0) -> float:
-    """The default first amplitude at ``hopf``, in state ``component``: ``RELATIVE_AMPLITUDE`` · max(1, |x_H,c|)."""
+    """The default first amplitude at ``hopf``, in state ``component``:
+    ``RELATIVE_AMPLITUDE · max(1, |x_H[component]|)``."""
     return RELATIVE_AMPLITUDE * max(1.0, float(abs(hopf.state[component])))
 
 
