@@ -5,6 +5,7 @@ homoclinic orbit), the Brusselator (a supercritical one, its branch ending on th
 bifurcation of cycles known exactly (``examples.exact_torus``).  The reactor of AUTO-07p's demo ``ab`` (folds and
 Hopf points of equilibria, their curves) is in ``test_equilibria.py``, Rössler's flip and flip curve in
 ``test_user_model.py``."""
+import re
 import sys
 from pathlib import Path
 
@@ -78,6 +79,20 @@ def test_lorenz_cycles_end_at_the_homoclinic_orbit(lorenz):
     assert not any(p.stable for p in branch.points)  # the cycles of a subcritical Hopf point are saddles
     periods = [p.period for p in branch.points]
     assert periods[-1] > 4 * periods[0]
+
+
+def test_lorenz_with_one_segment_stalls_and_advises_the_segments_that_reach_the_homoclinic_orbit(lorenz):
+    hopf, _ = lorenz
+    settings = ContinuationSettings(bounds=((10.0, 30.0),))
+    stalled = from_hopf(PeriodicOrbitProblem.for_hopf(Shooting(Flow(lorenz_field())), hopf), hopf, settings)
+    assert stalled.status is Status.MAX_POINTS
+    advised = re.search(r"more segments, Shooting\(flow, (\d+)\)", stalled.message)
+    assert advised, stalled.message
+    segments = int(advised.group(1))
+    assert segments > 1
+    branch = from_hopf(PeriodicOrbitProblem.for_hopf(Shooting(Flow(lorenz_field()), segments), hopf), hopf, settings)
+    assert branch.status is Status.STOPPED and "homoclinic" in branch.message
+    assert abs(branch.points[-1].parameter - SPARROW_HOMOCLINIC_R) < 0.1
 
 
 @pytest.fixture(scope="module")

@@ -193,8 +193,9 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
             new, iterations = _step(problem, current, h, settings, side)
         except RECOVERABLE as err:
             if (h := _retry(h, settings, side)) is None:
-                return side, Status.FAILED, (f"the corrector failed at {problem.describe(current.u)} with every "
-                                             f"step down to {settings.min_step:g} (last: {err})")
+                return side, Status.FAILED, _advised(problem, side, (
+                    f"the corrector failed at {problem.describe(current.u)} with every step down to "
+                    f"{settings.min_step:g} (last: {err})"))
             continue
         change = problem.step_change(current.evaluation, new.evaluation)
         turned = new.tangent @ (W * current.tangent) < settings.min_turn_cosine
@@ -214,7 +215,13 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
         if ended:
             return side, *ended
         h = _next_step(h, iterations, change, settings)
-    return side, Status.MAX_POINTS, f"reached {settings.max_points} points"
+    return side, Status.MAX_POINTS, _advised(problem, side, f"reached {settings.max_points} points")
+
+
+def _advised(problem, side: _Side, message: str) -> str:
+    """``message`` with the problem's advice on why the side ended so (rule 15), if it has any."""
+    advice = problem.advice(side.points)
+    return message if advice is None else f"{message}; {advice}"
 
 
 def _backwards(problem, first: Evaluation, second: Evaluation, settings) -> Evaluation:

@@ -72,7 +72,10 @@ class ContinuationProblem:
     13. ``free_position(parameter)``: the position in ``u`` of a free parameter given by its name or its index
         in the parameter vector (what ``events.ParameterValue`` asks; default: none can be named);
     14. ``work()``: counters of the problem's own work so far, ``(integrations, integration steps)``, which the
-        branch's ``Counts`` report as differences (default ``(0, 0)``).
+        branch's ``Counts`` report as differences (default ``(0, 0)``);
+    15. ``advice(points) -> str | None``: given the points of a side that ran out of points or whose corrector
+        failed, why that may have happened and the likely fix, which the loop adds to the side's message
+        (default none).
 
     The loop uses nothing else; an event may use, besides a ``State``, only this interface and what its own
     kind of problem declares (cycle events: ``CycleProblem``).
@@ -127,6 +130,10 @@ class ContinuationProblem:
     def work(self) -> tuple[int, int]:
         """``(integrations, integration steps)`` so far (rule 14)."""
         return 0, 0
+
+    def advice(self, points) -> str | None:
+        """Why a side may have stalled or failed, and the likely fix, or None (rule 15)."""
+        return None
 
     def free_position(self, parameter) -> int:
         """The position in ``u`` of the free parameter ``parameter`` (rule 13)."""

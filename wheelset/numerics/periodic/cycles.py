@@ -216,6 +216,10 @@ class PeriodicOrbitProblem(ContinuationProblem):
         """The branch ends where its cycles approach a homoclinic or heteroclinic orbit."""
         return self.homoclinic(point, points)
 
+    def advice(self, points) -> str | None:
+        """The discretisation's advice on the last cycle (rule 15; ``Shooting.advice``)."""
+        return self.shooting.advice(points[-1].orbit) if points else None
+
     def _cycle(self, evaluation, u) -> dict:
         points, period, p = self.unpack(u)
         computed = evaluation.data.orbit

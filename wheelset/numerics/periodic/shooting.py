@@ -119,6 +119,10 @@ def check_symmetry(flow: Flow, symmetry, parameters, samples: int = 5, seed: int
     return S
 
 
+SEGMENT_GROWTH = 1e5
+"""The growth (monodromy's norm) of one segment above which ``Shooting.advice`` suggests more segments."""
+
+
 class Shooting:
     """The shooting equations of ``flow`` with ``segments`` intervals, integrated to ``rtol``/``atol``.
 
@@ -213,6 +217,22 @@ class Shooting:
         M = product if H is None else H @ H
         return PeriodicOrbit(np.array(points, dtype=float), float(period), np.array(p, dtype=float), M,
                              sorted_multipliers(M), segments, H, self.symmetry)
+
+    def advice(self, orbit: PeriodicOrbit) -> str | None:
+        """More segments, if one segment of ``orbit`` amplifies perturbations by more than ``SEGMENT_GROWTH``.
+
+        The multipliers are the eigenvalues of a product of the segments' monodromies; when one factor is
+        strongly non-normal and large, they lose accuracy, and a step control that watches them shrinks the
+        step.  The advice is the number of segments that, were the growth spread evenly over the period, would
+        bring each one's below the square root of ``SEGMENT_GROWTH``.
+        """
+        growth = max((np.linalg.norm(M, 2) for M in orbit.segment_monodromies), default=0.0)
+        if growth <= SEGMENT_GROWTH:
+            return None
+        segments = self.segments * int(np.ceil(2 * np.log(growth) / np.log(SEGMENT_GROWTH)))
+        return (f"one shooting segment of the last cycle amplifies perturbations by {growth:.2g} (its monodromy's "
+                f"norm), which makes the multipliers inaccurate and the steps short; more segments, "
+                f"Shooting(flow, {segments}), keep each one's growth small")
 
     def initial_points(self, x0, period: float, p) -> np.ndarray:
         """Points at the segment starts, by integrating from ``x0``."""
