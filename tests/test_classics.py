@@ -1,7 +1,7 @@
 """Classic systems the library was not written for, at the default settings, through public names only, their
 parameters given by name, against their published values and against AUTO-07p (its cycles started from one of
-ours, since bifpy cannot switch at a Hopf point): Lorenz's (a subcritical Hopf point whose cycles end at a
-homoclinic orbit), the Brusselator (a supercritical one, its branch ending on the edge of its box) and a torus
+ours, since bifpy cannot switch at a Hopf point): Lorenz's (the pitchfork of its origin, a subcritical Hopf point
+whose cycles end at a homoclinic orbit), the Brusselator (a supercritical one, its branch ending on the edge of its box) and a torus
 bifurcation of cycles known exactly (``examples.exact_torus``).  The reactor of AUTO-07p's demo ``ab`` (folds and
 Hopf points of equilibria, their curves) is in ``test_equilibria.py``, Rössler's flip and flip curve in
 ``test_user_model.py``."""
@@ -15,15 +15,15 @@ import sympy as sp
 
 from wheelset import numerics
 from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitProblem, PeriodValue, Scales,
-                               Shooting, Status, SymbolicVectorField, follow_equilibrium, from_hopf, from_orbits, locate_hopf,
-                               simulate)
+                               Shooting, Status, SymbolicVectorField, follow_equilibrium, from_equilibrium, from_hopf,
+                               from_orbits, locate_hopf, simulate)
 from wheelset.numerics.fields.examples import exact_torus
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import auto07p  # noqa: E402
 
 USED = ["ContinuationSettings", "Flow", "Kind", "PeriodicOrbitProblem", "PeriodValue", "Scales", "Shooting", "Status",
-        "SymbolicVectorField", "follow_equilibrium", "from_hopf", "from_orbits", "locate_hopf", "simulate"]
+        "SymbolicVectorField", "follow_equilibrium", "from_equilibrium", "from_hopf", "from_orbits", "locate_hopf", "simulate"]
 LORENZ_PERIODS = (1.0, 2.0)
 """Periods at which Lorenz's branch is compared with AUTO-07p's (the parameter alone names no point near the
 homoclinic end, where the period grows without bound)."""
@@ -64,11 +64,50 @@ def lorenz():
     return hopf, from_hopf(problem, hopf, ContinuationSettings(bounds=((10.0, 30.0),)), events=events)
 
 
+R_HOPF = SIGMA * (SIGMA + B_LORENZ + 3) / (SIGMA - B_LORENZ - 1)
+"""470/19: where the equilibria C± = (±√(b(r−1)), ±√(b(r−1)), r − 1) have the pair ±iω."""
+
+
+@pytest.fixture(scope="module")
+def lorenz_equilibria():
+    """The origin's branch in r from r = 0.5 and the branch of C+ from r = 1.5, at the default settings."""
+    settings = ContinuationSettings(bounds=((0.0, 30.0),))
+    origin = from_equilibrium(lorenz_field(), [0.0, 0.0, 0.0], [SIGMA, 0.5, B_LORENZ], "r", settings)
+    e = np.sqrt(B_LORENZ * 0.5)
+    c_plus = from_equilibrium(lorenz_field(), [e, e, 0.5], [SIGMA, 1.5, B_LORENZ], "r", settings)
+    return origin, c_plus
+
+
+def test_lorenz_origin_has_its_pitchfork_at_r_1_and_c_plus_its_hopf_point(lorenz_equilibria):
+    """det f_x(0) = bσ(r − 1): a branch point at r = 1, found although it lies in the branch's first step (from
+    r = 0.5 the default step reaches r = 1.1); C+ has one Hopf point, at 470/19, and no branch point."""
+    origin, c_plus = lorenz_equilibria
+    assert [s.kind for s in origin.special] == [Kind.BP] and origin.special[0].converged
+    assert origin.special[0].parameter == pytest.approx(1.0, rel=1e-8)
+    assert origin.points[0].stable and origin.points[-1].unstable_dimension == 1
+    assert [s.kind for s in c_plus.special] == [Kind.H] and c_plus.special[0].converged
+    assert c_plus.special[0].parameter == pytest.approx(R_HOPF, rel=1e-8)
+
+
+def lorenz_for_auto(u, par):
+    return [par[0] * (u[1] - u[0]), par[1] * u[0] - u[1] - u[0] * u[2], u[0] * u[1] - par[2] * u[2]]
+
+
+@needs_auto
+def test_auto07p_finds_the_same_pitchfork_and_hopf_points(lorenz_equilibria):
+    """AUTO-07p labels the origin's BP at r = 1, switches there onto C+ and C− by itself and labels a Hopf point
+    on each: at our BP and our Hopf point of C+, to 1e-6 relative."""
+    origin, c_plus = lorenz_equilibria
+    theirs = auto07p.equilibria(lorenz_for_auto, [SIGMA, 0.5, B_LORENZ], 2, [0.0, 0.0, 0.0], (0.0, 30.0)).special
+    assert [kind for kind, _ in theirs] == ["BP", "H", "H"]
+    np.testing.assert_allclose([where for _, where in theirs],
+                               [origin.special[0].parameter] + 2 * [c_plus.special[0].parameter], rtol=1e-6)
+
+
 def test_lorenz_hopf_point_is_exact_and_subcritical(lorenz):
     hopf, _ = lorenz
-    r_hopf = SIGMA * (SIGMA + B_LORENZ + 3) / (SIGMA - B_LORENZ - 1)  # 470/19
-    assert hopf.parameter == pytest.approx(r_hopf, rel=1e-12)
-    assert hopf.omega == pytest.approx(np.sqrt(B_LORENZ * (SIGMA + r_hopf)), rel=1e-12)
+    assert hopf.parameter == pytest.approx(R_HOPF, rel=1e-12)
+    assert hopf.omega == pytest.approx(np.sqrt(B_LORENZ * (SIGMA + R_HOPF)), rel=1e-12)
     assert not hopf.supercritical
 
 

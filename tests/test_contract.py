@@ -128,6 +128,17 @@ def test_a_problem_written_to_the_contract_finds_its_hopf_point_and_fold():
     assert branch.settings.bounds == ((-1.0, 0.3),) and "BogdanovTakensEquilibria" in branch.problem
 
 
+def test_the_first_step_is_watched_unless_the_curve_starts_at_a_special_point():
+    """The Hopf point x = 0 between the two given points is found; started on it, with ``start_is_special``, the
+    curve does not report it again (its test function there is zero up to rounding, of either sign)."""
+    problem = BogdanovTakensEquilibria(-1.0)
+    across = continuation(problem, problem.at(-0.01), problem.at(0.01), settings(stop_after=1))
+    assert [s.kind for s in across.special] == [Kind.H] and across.special[0].index == 1
+    assert across.special[0].x == pytest.approx(0.0, abs=1e-10)
+    on_it = continuation(problem, problem.at(0.0), problem.at(0.01), settings(), start_is_special=True)
+    assert [s.kind for s in on_it.special] == [Kind.LP]
+
+
 def test_an_events_crossed_rule_rejects_a_neutral_saddle():
     problem = BogdanovTakensEquilibria(1.0)  # β1 = −x − x²: trace x vanishes at x = 0, a saddle there
     branch = continuation(problem, problem.at(-0.3), problem.at(-0.29), settings(bounds=((-1.0, 1.0),)))

@@ -363,7 +363,8 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
     (pd,) = branch.of_kind(Kind.PD)
     problem, start, step = switch_at_flip(flow, pd, 0, Scales(0.1, 2 * np.pi, 0.1), amplitude=0.02, segments=2,
                                           amplitude_component=2, coefficients=False)
-    doubled = continuation(problem, start, step, ContinuationSettings(max_points=30, bounds=((-0.05, 0.01),)))
+    doubled = continuation(problem, start, step, ContinuationSettings(max_points=30, bounds=((-0.05, 0.01),)),
+                           start_is_special=True)
     periodic = [p for p in doubled.points[1:] if p.parameter < -1e-3]
     assert len(periodic) >= 5
     for point in periodic:

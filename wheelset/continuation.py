@@ -147,7 +147,7 @@ def switch_at_period_doubling(model: WheelsetModel, pd: SpecialCycle, *, speed_k
     settings = (settings or ContinuationSettings(max_points=100)).replace(bounds=((lo, hi),))
     problem, first, second = switching.switch_at_flip(model.flow, pd, SPEED, _scales(pd), amplitude,
                                                    coefficients=coefficients, label=describe_speed)
-    branch = continuation(problem, first, second, settings,
+    branch = continuation(problem, first, second, settings, start_is_special=True,
                           progress=progress_bar(progress, settings.max_points, describe_speed, "period 2"))
     return wheelset_branch(branch)
 
@@ -217,5 +217,6 @@ def switch_at_symmetry_breaking(model: WheelsetModel, sbp: SpecialCycle, *, spee
                                                                 segments=segments, coefficients=coefficients,
                                                                 label=describe_speed)
     branch = continuation(problem, first, second, settings, stop=amplitude_stop(max_amplitude),
+                          start_is_special=True,
                           progress=progress_bar(progress, settings.max_points, describe_speed, "asymmetric"))
     return wheelset_branch(branch)

@@ -58,8 +58,8 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     except RECOVERABLE as err:
         raise StartError(f"could not start the {problem.kind} curve at "
                          f"{problem.describe(problem.pack(orbit, extra))}: {err}") from err
-    branch = continuation(problem, start, second, settings, events=events,
-                          callback=callback, progress=progress)
+    branch = continuation(problem, start, second, settings, events=events, callback=callback, progress=progress,
+                          start_is_special=True)
     branch.special = merge_turning_points(branch.special)
     return branch
 

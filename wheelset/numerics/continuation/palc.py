@@ -2,7 +2,8 @@
 
 Each step predicts (along the tangent ``t``, or in the first free parameter
 alone, ``settings.predictor``) and corrects with Newton's method
-(``corrector``).  After each accepted step the events' test functions are
+(``corrector``).  After each accepted step (the one between the two given
+starting points too, unless the curve starts at a special point) the events' test functions are
 compared with the previous ones; every event that changed sign is located
 (``locate``) and the problem builds its special point.  The loop stops at
 the settings' ``bounds`` (on their edge: the step that leaves the box is
@@ -177,16 +178,21 @@ def _retry(h: float, settings, side: _Side) -> float | None:
     return h / 2 if h / 2 >= settings.min_step else None
 
 
-def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, stop, callback, progress):
+def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, stop, callback, progress,
+              start_is_special: bool):
     """Continue from ``first`` through ``second``: the ``_Side`` record and how it ended."""
     side = _Side()
     problem = _Counting(problem, side)
     W = problem.weights
     start_direction = (second.u - first.u) / weighted_norm(second.u - first.u, W)
     _accept(problem, side, first.u, first, callback)
-    _accept(problem, side, second.u, second, callback)
     current = State(second.u, tangent(second.jacobian, start_direction, W), second)
     values = [event.value(problem, current) for event in events]
+    if not start_is_special:
+        start = State(first.u, tangent(first.jacobian, start_direction, W), first)
+        side.special += _events_found(problem, events, [event.value(problem, start) for event in events], values,
+                                      start, current, settings, side)
+    _accept(problem, side, second.u, second, callback)
     h = settings.step
     while len(side.points) < settings.max_points:
         try:
@@ -254,7 +260,7 @@ def _counts(side: _Side) -> Counts:
 
 def continuation(problem: ContinuationProblem, first: Evaluation, second: Evaluation,
                  settings: ContinuationSettings | None = None, events=None, stop=None, callback=None,
-                 progress=None) -> Branch:
+                 progress=None, start_is_special: bool = False) -> Branch:
     """Continue the curve of ``problem`` from two nearby points on it (``first`` → ``second``).
 
     ``events`` (the caller's, e.g. ``events.ParameterValue``) are watched besides the problem's own
@@ -262,17 +268,22 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
     the problem's own ``stop``); ``callback(point)`` sees every accepted point; ``progress`` is an object with
     ``update(u, found)`` and ``close()`` (``progress.ProgressBar``) or None.  With ``settings.both_sides`` the
     curve is also continued backwards from ``first``, unless the first side closed.
+
+    The events are watched from ``first`` on, the step to ``second`` included, unless ``start_is_special``: the
+    curve starts at a special point (a Hopf point, a branch switch, a codimension-2 curve from its point), whose
+    own zero the first step would find again; it is then watched from ``second`` on.
     """
     settings = ContinuationSettings() if settings is None else settings
     events = tuple(problem.events()) + tuple(events or ())
     check_start(problem, first, second, events, settings)
     work = problem.work()
     try:
-        ahead, status, message = _one_side(problem, first, second, settings, events, stop, callback, progress)
+        ahead, status, message = _one_side(problem, first, second, settings, events, stop, callback, progress,
+                                           start_is_special)
         if settings.both_sides and status is not Status.CLOSED:
             behind_second = _backwards(problem, first, second, settings)
             behind, back_status, back_message = _one_side(problem, first, behind_second, settings, events, stop,
-                                                          callback, progress)
+                                                          callback, progress, start_is_special)
             branch = _join(behind, ahead, (End(back_status, back_message), End(status, message)), settings, problem)
         else:
             branch = Branch(ahead.points, ahead.special, status, message, settings, problem.describe_problem(),

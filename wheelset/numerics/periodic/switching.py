@@ -4,7 +4,9 @@ symmetry-breaking pitchfork of symmetric cycles.
 At a flip the monodromy has an eigenvector v0 for −1: the doubled orbit, run twice round, is a point of the
 period-2 branch's start, which leaves it along v0 carried round by the flow.  At a pitchfork of symmetric cycles
 the half-period map H has an eigenvector for −1, so M = H² has one for +1 besides f: the asymmetric cycles leave
-along it.  Both start with ``PeriodicOrbitProblem.start_along``.
+along it.  Both start with ``PeriodicOrbitProblem.start_along``; their ``first`` is the special point itself, so
+the new branch is continued with ``continuation(problem, first, second, settings, start_is_special=True)`` (its
+own zero is not found again in the first step), as ``branch_from`` does.
 """
 from __future__ import annotations
 
