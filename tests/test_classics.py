@@ -83,6 +83,7 @@ def test_lorenz_origin_has_its_pitchfork_at_r_1_and_c_plus_its_hopf_point(lorenz
     r = 0.5 the default step reaches r = 1.1); C+ has one Hopf point, at 470/19, and no branch point."""
     origin, c_plus = lorenz_equilibria
     assert [s.kind for s in origin.special] == [Kind.BP] and origin.special[0].converged
+    assert origin.special[0].index == 1, "in the first step"
     assert origin.special[0].parameter == pytest.approx(1.0, rel=1e-8)
     assert origin.points[0].stable and origin.points[-1].unstable_dimension == 1
     assert [s.kind for s in c_plus.special] == [Kind.H] and c_plus.special[0].converged

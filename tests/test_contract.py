@@ -129,13 +129,15 @@ def test_a_problem_written_to_the_contract_finds_its_hopf_point_and_fold():
 
 
 def test_the_first_step_is_watched_unless_the_curve_starts_at_a_special_point():
-    """The Hopf point x = 0 between the two given points is found; started on it, with ``start_is_special``, the
-    curve does not report it again (its test function there is zero up to rounding, of either sign)."""
+    """The Hopf point x = 0 between the two given points is found; started on it (up to rounding, so that its test
+    function there is tiny, of either sign), the curve finds it again unless told ``start_is_special``."""
     problem = BogdanovTakensEquilibria(-1.0)
     across = continuation(problem, problem.at(-0.01), problem.at(0.01), settings(stop_after=1))
     assert [s.kind for s in across.special] == [Kind.H] and across.special[0].index == 1
     assert across.special[0].x == pytest.approx(0.0, abs=1e-10)
-    on_it = continuation(problem, problem.at(0.0), problem.at(0.01), settings(), start_is_special=True)
+    near_it = continuation(problem, problem.at(-1e-13), problem.at(0.01), settings())
+    assert [s.kind for s in near_it.special] == [Kind.H, Kind.LP]
+    on_it = continuation(problem, problem.at(-1e-13), problem.at(0.01), settings(), start_is_special=True)
     assert [s.kind for s in on_it.special] == [Kind.LP]
 
 

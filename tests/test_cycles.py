@@ -365,6 +365,7 @@ def test_branch_switching_onto_the_period_two_cycles(flip_system):
                                           amplitude_component=2, coefficients=False)
     doubled = continuation(problem, start, step, ContinuationSettings(max_points=30, bounds=((-0.05, 0.01),)),
                            start_is_special=True)
+    assert all(s.index > 1 for s in doubled.special), "the flip it starts at is not found again"
     periodic = [p for p in doubled.points[1:] if p.parameter < -1e-3]
     assert len(periodic) >= 5
     for point in periodic:

@@ -38,6 +38,16 @@ def test_the_fold_curve_of_the_bogdanov_takens_normal_form(bogdanov_takens):
     assert {s.kind for s in curve.special} == {Kind.BT}
 
 
+def test_a_codimension_two_point_in_the_curves_first_step_is_found(bogdanov_takens):
+    """A fold at β₂ = −0.005 is within one default step of BT, on either side of the curve's start."""
+    fold = located(bogdanov_takens, [0.32, 0.0], [-0.1, -0.005], "beta1", Kind.LP)
+    curve = equilibrium_curve(bogdanov_takens, fold, ("beta1", "beta2"), BOX)
+    (bt,) = curve.of_kind(Kind.BT)
+    assert np.allclose(bt.free, 0.0, atol=LOCATION)
+    start = int(np.argmin(np.abs(curve.column("free")[:, 1] + 0.005)))
+    assert bt.index in (start, start + 1), "between the start and its neighbour"
+
+
 def test_the_hopf_curve_goes_through_bogdanov_takens_into_neutral_saddles(bogdanov_takens):
     hopf = located(bogdanov_takens, [-0.5, 0.0], [-0.75, -1.0], "beta1", Kind.H)
     curve = equilibrium_curve(bogdanov_takens, hopf, ("beta1", "beta2"), BOX)

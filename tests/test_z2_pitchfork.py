@@ -22,7 +22,7 @@ def symmetric_branch(z2, bounds=(-0.3, 0.3)):
 
 def asymmetric_branch(flow, sbp, sign):
     problem, first, second = switching.switch_at_symmetry_breaking(flow, sbp, 0, SCALES, sign * 0.05)
-    return continuation(problem, first, second, ContinuationSettings(bounds=((-0.3, 0.3),)))
+    return continuation(problem, first, second, ContinuationSettings(bounds=((-0.3, 0.3),)), start_is_special=True)
 
 
 def z_at(flow, branch, mu):

@@ -259,6 +259,6 @@ def equilibrium_curve(field, point, free, bounds, settings: ContinuationSettings
                          settings.newton_iterations)[1]
     except RECOVERABLE as err:
         raise StartError(f"could not start the {point.kind} curve at {problem.describe(u)}: {err}") from err
-    branch = continuation(problem, start, second, settings, events=events, start_is_special=True, **loop)
+    branch = continuation(problem, start, second, settings, events=events, **loop)
     branch.special = merge_turning_points(branch.special, 1e-6, [hi - lo for lo, hi in bounds])
     return branch

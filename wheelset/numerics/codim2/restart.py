@@ -61,8 +61,8 @@ def branch_from(branch: Branch, point, settings=None, amplitude: float | None = 
     new, first, second = switches[point.kind](
         problem.flow, point, problem.parameter_index, problem.scales, amplitude, segments,
         amplitude_component=problem.amplitude_component, coefficients=problem.coefficients, label=problem.label)
-    return continuation(new, first, second, branch.settings if settings is None else settings, start_is_special=True,
-                        **loop)
+    return continuation(new, first, second, branch.settings if settings is None else settings,
+                        **{"start_is_special": True, **loop})
 
 
 def curve_from(branch: Branch, point, free, bounds, **options) -> Branch:

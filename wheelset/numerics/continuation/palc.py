@@ -190,8 +190,11 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
     values = [event.value(problem, current) for event in events]
     if not start_is_special:
         start = State(first.u, tangent(first.jacobian, start_direction, W), first)
-        side.special += _events_found(problem, events, [event.value(problem, start) for event in events], values,
-                                      start, current, settings, side)
+        found = _events_found(problem, events, [event.value(problem, start) for event in events], values, start,
+                              current, settings, side)
+        side.special += found
+        if found and progress is not None:
+            progress.update(second.u, found)
     _accept(problem, side, second.u, second, callback)
     h = settings.step
     while len(side.points) < settings.max_points:
@@ -270,8 +273,9 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
     curve is also continued backwards from ``first``, unless the first side closed.
 
     The events are watched from ``first`` on, the step to ``second`` included, unless ``start_is_special``: the
-    curve starts at a special point (a Hopf point, a branch switch, a codimension-2 curve from its point), whose
-    own zero the first step would find again; it is then watched from ``second`` on.
+    curve starts at one of its own special points (the cycles from a Hopf point, a branch switch at a flip or a
+    pitchfork, a curve of cycles' bifurcations), whose zero the first step would find again; then each side
+    (the one behind too, with ``both_sides``) is watched from its second point on.
     """
     settings = ContinuationSettings() if settings is None else settings
     events = tuple(problem.events()) + tuple(events or ())

@@ -362,7 +362,7 @@ def from_hopf(problem: PeriodicOrbitProblem, hopf, settings=None, **loop) -> Bra
     lo_hi = settings.bounds[0] if settings is not None and settings.bounds else None
     if lo_hi is not None and not lo_hi[0] <= hopf.parameter <= lo_hi[1]:
         raise ValueError(f"the Hopf point ({hopf.parameter:g}) lies outside the range [{lo_hi[0]:g}, {lo_hi[1]:g}]")
-    return continuation(problem, *problem.start_at_hopf(hopf), settings, start_is_special=True, **loop)
+    return continuation(problem, *problem.start_at_hopf(hopf), settings, **{"start_is_special": True, **loop})
 
 
 JUMP_LIMIT = 3.0
