@@ -134,6 +134,7 @@ def test_the_first_step_is_watched_unless_the_curve_starts_at_a_special_point():
     problem = BogdanovTakensEquilibria(-1.0)
     across = continuation(problem, problem.at(-0.01), problem.at(0.01), settings(stop_after=1))
     assert [s.kind for s in across.special] == [Kind.H] and across.special[0].index == 1
+    assert across.status is Status.STOPPED and len(across.points) == 2, "stop_after counts it at once"
     assert across.special[0].x == pytest.approx(0.0, abs=1e-10)
     near_it = continuation(problem, problem.at(-1e-13), problem.at(0.01), settings())
     assert [s.kind for s in near_it.special] == [Kind.H, Kind.LP]

@@ -58,10 +58,7 @@ def track(curve: type[CurveProblem], flow, orbit: PeriodicOrbit, free: tuple[int
     except RECOVERABLE as err:
         raise StartError(f"could not start the {problem.kind} curve at "
                          f"{problem.describe(problem.pack(orbit, extra))}: {err}") from err
-    # A curve of cycles' bifurcations can start on one of its own special points: where a symmetry reverses one
-    # parameter (the wheelset's mirror, Δr₀ → −Δr₀), a curve started on its axis has the other one extreme there.
-    branch = continuation(problem, start, second, settings, events=events, callback=callback, progress=progress,
-                          start_is_special=True)
+    branch = continuation(problem, start, second, settings, events=events, callback=callback, progress=progress)
     branch.special = merge_turning_points(branch.special)
     return branch
 

@@ -142,13 +142,30 @@ def _end_reason(problem, settings, side: _Side, new: State, point, stop, first_u
     reason = (stop(point, side.points) if stop is not None else None) or problem.stop(point, side.points)
     if reason:
         return Status.STOPPED, reason
-    if settings.stop_after is not None and len(side.special) >= settings.stop_after:
-        return Status.STOPPED, f"stopped after {len(side.special)} special points, at {where}"
+    if (enough := _enough(settings, side, where)) is not None:
+        return enough
     distance = weighted_norm(new.u - first_u, problem.weights)
     side.farthest = max(side.farthest, distance)
     if len(side.points) > 3 and side.farthest > 3 * settings.max_step and distance < settings.max_step:
         return Status.CLOSED, f"the curve closed at {where}"
     return None
+
+
+def _enough(settings, side: _Side, where: str) -> tuple[Status, str] | None:
+    """The end after ``settings.stop_after`` special points, or None before it."""
+    if settings.stop_after is not None and len(side.special) >= settings.stop_after:
+        return Status.STOPPED, f"stopped after {len(side.special)} special points, at {where}"
+    return None
+
+
+def _first_step(problem, events, first: Evaluation, current: State, values, settings, side, progress):
+    """The special points between the two given points (``continuation``'s ``start_is_special``)."""
+    start = State(first.u, tangent(first.jacobian, current.tangent, problem.weights), first)
+    found = _events_found(problem, events, [event.value(problem, start) for event in events], values, start,
+                          current, settings, side)
+    side.special += found
+    if found and progress is not None:
+        progress.update(current.u, found)
 
 
 def _next_step(h: float, iterations: int, change: float, settings) -> float:
@@ -189,13 +206,10 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
     current = State(second.u, tangent(second.jacobian, start_direction, W), second)
     values = [event.value(problem, current) for event in events]
     if not start_is_special:
-        start = State(first.u, tangent(first.jacobian, start_direction, W), first)
-        found = _events_found(problem, events, [event.value(problem, start) for event in events], values, start,
-                              current, settings, side)
-        side.special += found
-        if found and progress is not None:
-            progress.update(second.u, found)
+        _first_step(problem, events, first, current, values, settings, side, progress)
     _accept(problem, side, second.u, second, callback)
+    if (enough := _enough(settings, side, problem.describe(second.u))) is not None:
+        return side, *enough
     h = settings.step
     while len(side.points) < settings.max_points:
         try:
@@ -274,7 +288,7 @@ def continuation(problem: ContinuationProblem, first: Evaluation, second: Evalua
 
     The events are watched from ``first`` on, the step to ``second`` included, unless ``start_is_special``: the
     curve starts at one of its own special points (the cycles from a Hopf point, a branch switch at a flip or a
-    pitchfork, a curve of cycles' bifurcations), whose zero the first step would find again; then each side
+    pitchfork), whose zero the first step would find again; then each side
     (the one behind too, with ``both_sides``) is watched from its second point on.
     """
     settings = ContinuationSettings() if settings is None else settings
