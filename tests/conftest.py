@@ -39,6 +39,26 @@ def on_ci() -> bool:
     return os.environ.get("CI", "").lower() == "true"
 
 
+AUTO07P_INSTALL = "`apt-get install gfortran && pip install bifpy==0.3.0`"
+
+
+def require_auto07p():
+    """Skip where bifpy (AUTO-07p) is missing, saying how to install it, except on CI, where every cross-check
+    with AUTO-07p must run (the README's test command installs it)."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    if importlib.import_module("auto07p").available():
+        return
+    if on_ci():
+        raise RuntimeError(f"bifpy (AUTO-07p) is not installed, but CI must run this cross-check ({AUTO07P_INSTALL})")
+    pytest.skip(f"bifpy (AUTO-07p) is not installed: {AUTO07P_INSTALL}", allow_module_level=True)
+
+
+@pytest.fixture
+def auto07p_required():
+    """For a test that compares with AUTO-07p: ``require_auto07p`` before it runs."""
+    require_auto07p()
+
+
 def import_or_skip(name: str, install: str):
     """The module ``name``; where it is missing, the test module is skipped saying how to install it, except on CI,
     where a missing dependency is a failure."""

@@ -13,7 +13,8 @@ A page's prose may quote a number only if the page itself shows where it comes f
 
 What counts as a quoted number: every numeral with a decimal point or an exponent (1.3, 2·10⁻⁴, 1e-5), in the
 text and in its math; and every whole number that counts computed things (``COUNTED``: "59 of 67 steps",
-"4961 points").  Not quoted: numbers in code spans and code blocks, in the targets of roles and links, in labels
+"4961 points"), in the text and in the bodies of directives (exercises, solutions, admonitions, the glossary).
+Not quoted: numbers in code spans and code blocks, in the targets of roles and links, in labels
 and directive options, references (eq.(27), §5.1, Fig. 6, Table 2, chapter 5, section 7, Exercise 2), years
 and indices.
 """
@@ -90,10 +91,27 @@ def _value(match) -> tuple[float, float]:
     return sign * float(mantissa) * 10.0 ** exponent, 0.5 * 10.0 ** (exponent - decimals)
 
 
+_FENCE = re.compile(r"^(?P<fence>`{3,}|~{3,})(?P<info>[^\n]*)\n(?P<body>.*?)^(?P=fence)[ \t]*$", flags=re.S | re.M)
+_CODE_DIRECTIVES = ("code-block", "code", "code-cell", "literalinclude", "eval-rst", "raw")
+
+
+def _fences(markdown: str) -> str:
+    """``markdown`` without its code blocks, but with the bodies of its directives (exercises, solutions,
+    admonitions, the glossary): those are prose, and their titles too, where a title is words (not a label)."""
+    def kept(match) -> str:
+        info = match.group("info").strip()
+        directive = re.match(r"\{(?P<name>[\w:-]+)\}", info)
+        if directive is None or directive.group("name") in _CODE_DIRECTIVES:
+            return " "
+        title = info[directive.end():].strip()
+        return (title if " " in title else "") + "\n" + _fences(match.group("body"))
+    return _FENCE.sub(kept, markdown)
+
+
 def _strip(markdown: str) -> str:
     """The prose of a Markdown cell without what is not prose: code, role targets, links' targets, labels,
     directive lines and HTML tags."""
-    text = re.sub(r"```.*?```", " ", markdown, flags=re.S)
+    text = _fences(markdown)
     text = re.sub(r"^\s*:[\w-]+:.*$", " ", text, flags=re.M)               # directive options
     text = re.sub(r"^\s*\(.*\)=\s*$", " ", text, flags=re.M)                # labels
     text = re.sub(r"^(#+\s*)[\d.]+[a-z]?\b", r"\1", text, flags=re.M)          # a heading's section number

@@ -12,14 +12,10 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 import auto07p  # noqa: E402
 
-from conftest import on_ci  # noqa: E402
+from conftest import require_auto07p  # noqa: E402
 from wheelset.reproduction import paper_branch, paper_model  # noqa: E402
 
-if not auto07p.available():
-    if on_ci():
-        raise RuntimeError("bifpy (AUTO-07p) is not installed, but CI must run this cross-check")
-    pytest.skip("bifpy (AUTO-07p) is not installed: `apt-get install gfortran && pip install bifpy==0.3.0`",
-                allow_module_level=True)
+require_auto07p()
 
 
 @pytest.mark.parametrize("parameters", ["reconstruction", "paper"])

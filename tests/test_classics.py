@@ -28,7 +28,7 @@ LORENZ_PERIODS = (1.0, 2.0)
 """Periods at which Lorenz's branch is compared with AUTO-07p's (the parameter alone names no point near the
 homoclinic end, where the period grows without bound)."""
 BRUSSELATOR_PERIODS = (6.5, 7.0)
-needs_auto = pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+needs_auto = pytest.mark.usefixtures("auto07p_required")
 
 
 def auto_from(field, point, free: int, bounds, periods, func, ds):

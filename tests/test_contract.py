@@ -198,6 +198,12 @@ class WrongJacobian(BogdanovTakensEquilibria):
         return Evaluation(evaluation.u, evaluation.residual, evaluation.jacobian[:, :2], evaluation.data)
 
 
+class WrongResidual(BogdanovTakensEquilibria):
+    def evaluate(self, u):
+        evaluation = super().evaluate(u)
+        return Evaluation(evaluation.u, evaluation.residual[:1], evaluation.jacobian, evaluation.data)
+
+
 class NoWeights(BogdanovTakensEquilibria):
     weights = None
 
@@ -224,6 +230,17 @@ class SpecialWithoutIndex(BogdanovTakensEquilibria):
         return Unindexed(float(located.state.u[0]), kind)
 
 
+@dataclass(frozen=True)
+class Unkinded:
+    index: int
+    x: float
+
+
+class SpecialWithoutKind(BogdanovTakensEquilibria):
+    def special_point(self, located, kind, coefficients, message):
+        return Unkinded(0, float(located.state.u[0]))
+
+
 class KindAsString(Event):
     kind = "LP"
 
@@ -233,10 +250,12 @@ class KindAsString(Event):
 
 @pytest.mark.parametrize("problem, rule, text", [
     (WrongJacobian(-1.0), 3, r"the Jacobian has shape \(2, 2\); it must be \(2, 3\)"),
+    (WrongResidual(-1.0), 3, r"the residual has shape \(1,\); with 3 unknowns it must have 2 equations"),
     (NoWeights(-1.0), 1, "no weights"),
     (NoSpecialPoint(), 5, r"no method special_point\(\)"),
     (SpecialAsDict(-1.0), 5, "returned a dict, not a dataclass"),
     (SpecialWithoutIndex(-1.0), 5, "has no field index"),
+    (SpecialWithoutKind(-1.0), 5, "has no field kind"),
 ])
 def test_a_broken_rule_is_named(problem, rule, text):
     with pytest.raises(ContractError, match=f"breaks rule {rule} of its contract: .*{text}"):

@@ -114,7 +114,7 @@ def reactor_for_auto(u, par):
     return [-u[0] + par[0] * (1 - u[0]) * e, -u[1] + par[0] * par[1] * (1 - u[0]) * e - par[2] * u[1]]
 
 
-@pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+@pytest.mark.usefixtures("auto07p_required")
 @pytest.mark.parametrize("beta, upper", [(BETA, BOUNDS[1]), (3.0, 0.4)])
 def test_auto07p_finds_the_same_folds_and_hopf_points(beta, upper):
     ours = from_equilibrium(reactor(), [0.0, 0.0], [0.0, B, beta], "D",
@@ -182,7 +182,7 @@ def test_the_reactors_generalised_hopf_point_is_where_the_planar_formula_vanishe
     assert gh.converged and gh.coefficient > 0
 
 
-@pytest.mark.skipif(not auto07p.available(), reason="bifpy (AUTO-07p) is not installed")
+@pytest.mark.usefixtures("auto07p_required")
 def test_auto07p_finds_the_same_codimension_two_points(branch, reactor_curves):
     """AUTO-07p's loci (ISW = 2 from its own LP and H) label the same points; its GH lies 6e-6 (relative) from
     where the planar formula puts it, ours within 1e-8 (the test above), so the GH is compared at 1e-5."""

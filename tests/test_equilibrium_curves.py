@@ -153,6 +153,11 @@ def test_the_wheelset_hopf_curve_by_continuation_is_eq8(wheelset_hopf_curve):
     closed = [linear.bifurcation_speed(model.parameters.replace(f11=f11).coefficients, lam0) for f11 in free[:, 1]]
     np.testing.assert_allclose(free[:, 0], closed, rtol=1e-8)
     assert curve.success and len(curve.points) > 20
+    # along Fig. 6's whole range of f11: the curve leaves the box through both of its f11 edges
+    from wheelset.reproduction import SECTION52_BOX
+    from wheelset.units import mn_to_n
+    box = [mn_to_n(f) for f in SECTION52_BOX["f11_mn"]]
+    np.testing.assert_allclose([free[:, 1].min(), free[:, 1].max()], box, rtol=1e-6)
 
 
 def test_the_wheelset_hopf_curve_has_no_generalised_hopf_point_in_the_box(wheelset_hopf_curve):

@@ -1,6 +1,7 @@
 """The three layers stay apart: the generic numerics import nothing of the wheelset or the reproduction, and within
 the generic layer each group (subpackage) imports only from the groups before it."""
 import ast
+import importlib.util
 import re
 from pathlib import Path
 
@@ -24,9 +25,8 @@ GROUPS = ["core", "fields", "dynamics", "continuation", "equilibria", "periodic"
 
 def absolute_imports(path: Path):
     """The absolute name of every module a file imports (a ``from package import name`` counts as the package)."""
+    # A package's __init__ and its modules share one __package__: the folder they lie in.
     package = ["wheelset", *path.relative_to(PACKAGE).parent.parts]
-    if path.name == "__init__.py":
-        package = package + ["__init__"]
     for level, module in imported_modules(path):
         base = package[:len(package) - level + 1] if level else []
         yield ".".join(base + ([module] if module else []))
@@ -68,3 +68,17 @@ def test_the_wheelset_layer_does_not_reach_into_the_reproduction():
             if (level == 1 and module.split(".")[0] == "reproduction") or module.startswith("wheelset.reproduction"):
                 offending.append((path.name, module))
     assert offending == []
+
+
+def _exists(module: str) -> bool:
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
+
+
+def test_every_import_of_the_package_resolves_to_a_module_that_exists():
+    """The resolution the tests above rest on: a relative import resolved a level wrong names no module."""
+    missing = [(str(path.relative_to(PACKAGE)), module) for path in PACKAGE.rglob("*.py")
+               for module in absolute_imports(path) if module.startswith("wheelset") and not _exists(module)]
+    assert not missing

@@ -90,9 +90,8 @@ def test_cycles_to_the_flip_and_the_flip_curve(route):
         assert np.min(np.abs(np.linalg.eigvals(fresh) + 1)) < 1e-6
 
 
+@pytest.mark.usefixtures("auto07p_required")
 def test_auto07p_finds_the_same_flip_and_flip_curve(route):
-    if not auto07p.available():
-        pytest.skip("bifpy (AUTO-07p) is not installed: `apt-get install gfortran && pip install bifpy==0.3.0`")
     field, _, _, branch, pd, curve = route
     start = branch.points[5]
     run = simulate(field, start.orbit.state, start.parameters, start.period, samples=801, rtol=1e-12, atol=1e-14)

@@ -158,10 +158,15 @@ def _enough(settings, side: _Side, where: str) -> tuple[Status, str] | None:
     return None
 
 
+def _test_values(problem, events, state: State) -> list:
+    """Each event's test function at ``state``."""
+    return [event.value(problem, state) for event in events]
+
+
 def _first_step(problem, events, first: Evaluation, current: State, values, settings, side, progress):
     """The special points between the two given points (``continuation``'s ``start_is_special``)."""
     start = State(first.u, tangent(first.jacobian, current.tangent, problem.weights), first)
-    found = _events_found(problem, events, [event.value(problem, start) for event in events], values, start,
+    found = _events_found(problem, events, _test_values(problem, events, start), values, start,
                           current, settings, side)
     side.special += found
     if found and progress is not None:
@@ -204,7 +209,7 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
     start_direction = (second.u - first.u) / weighted_norm(second.u - first.u, W)
     _accept(problem, side, first.u, first, callback)
     current = State(second.u, tangent(second.jacobian, start_direction, W), second)
-    values = [event.value(problem, current) for event in events]
+    values = _test_values(problem, events, current)
     if not start_is_special:
         _first_step(problem, events, first, current, values, settings, side, progress)
     _accept(problem, side, second.u, second, callback)
@@ -227,7 +232,7 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
             h = max(h * min(0.5, 0.8 / change), settings.min_step) if change > 1 else h / 2
             continue
         new = _onto_edge(problem, current, new, settings)
-        new_values = [event.value(problem, new) for event in events]
+        new_values = _test_values(problem, events, new)
         found = _events_found(problem, events, values, new_values, current, new, settings, side)
         side.special += found
         point = _accept(problem, side, new.u, new.evaluation, callback)
