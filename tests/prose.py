@@ -3,8 +3,9 @@
 A page's prose may quote a number only if the page itself shows where it comes from:
 
 * a number printed by one of its cells (text output, a stream, or an HTML table, as the executed notebook holds
-  them), which rounds to the quoted one at the quoted digits (143.048 for "143.05"), or equals it in another unit
-  (``SCALES``: mm for m, per cent for a fraction, µ for a millionth);
+  them), which rounds to the quoted one at the quoted digits (143.048 for "143.05"), or equals it in the other
+  unit that the quoted unit names (``UNIT_SCALES``: a number quoted in mm printed in m, in per cent printed as a
+  fraction);
 * a literal of its code cells (an input the reader can see and change: a step of 0.05 km/h, a kick of 4 mm), in
   the same way;
 * a number the paper prints, quoted with all the digits the paper prints (the registry's ``printed``, and the
@@ -27,8 +28,15 @@ import re
 import tokenize
 from dataclasses import dataclass
 
-SCALES = (1.0, 1e3, 1e-3, 1e2, 1e-2, 1e6, 1e-6)
-"""The unit changes under which a quoted number may equal a printed one (mm and m, per cent, MN and N)."""
+UNIT_SCALES = (
+    (re.compile(r"\s?(%|per cent)"), (1.0, 1e2)),            # a fraction printed, quoted in per cent
+    (re.compile(r"\s?µm\b"), (1.0, 1e3, 1e6)),               # printed in mm or m
+    (re.compile(r"\s?mm\b"), (1.0, 1e3)),                    # printed in m
+    (re.compile(r"\s?MN\b"), (1.0, 1e-6)),                   # printed in N
+    (re.compile(r"\s?m\b(?!/)"), (1.0, 1e-3)),               # printed in mm
+)
+"""The unit changes under which a quoted number may equal a printed one, by the unit that follows the quoted
+number: a number quoted with no unit, or with any other, must be printed as it is quoted."""
 
 CONSTANTS = {
     "4.669": "Feigenbaum's δ, the limit ratio of a period-doubling cascade's intervals",
@@ -69,11 +77,17 @@ class Quoted:
     tolerance: float
     in_math: bool
     context: str
+    scales: tuple = (1.0,)
+    """The unit changes it may be printed under (``UNIT_SCALES``)."""
 
     def matches(self, number: float) -> bool:
         return any(abs(abs(number) * scale - abs(self.value)) <= self.tolerance * (1 + 1e-9)
                    and (number == 0 or self.value == 0 or math.copysign(1, number) == math.copysign(1, self.value))
-                   for scale in SCALES)
+                   for scale in self.scales)
+
+
+def _scales(after: str) -> tuple:
+    return next((scales for unit, scales in UNIT_SCALES if unit.match(after)), (1.0,))
 
 
 def _value(match) -> tuple[float, float]:
@@ -153,17 +167,25 @@ def quoted_numbers(markdown: str) -> list[Quoted]:
                 continue
         value, tolerance = _value(match)
         found.append(Quoted(match.group(0), value, tolerance, in_math,
-                            text[max(0, start - 40):end + 20].replace("\n", " ")))
+                            text[max(0, start - 40):end + 20].replace("\n", " "), _scales(text[end:end + 12])))
     return found
 
 
-_PRINTED = re.compile(r"[−-]?\d+(?:\.\d+)?(?:[eE][−+-]?\d+)?")
+PRINTED = re.compile(r"-?\d+(?:\.\d+)?(?:[eE][+-]?\d+)?")
+"""A number as ``plain_numerals`` writes it."""
+
+
+def plain_numerals(text: str) -> str:
+    """``text`` with its numbers written as Python writes them (2·10⁻⁴ as 2e-4, 10⁶ as 1e6, − as -)."""
+    text = text.replace("−", "-")
+    text = re.sub(r"(\d)\s?[·×]\s?10(?=[⁻⁺]?[⁰¹²³⁴⁵⁶⁷⁸⁹])", r"\1e", text)
+    text = re.sub(r"(?<![\d.])10(?=[⁻⁺]?[⁰¹²³⁴⁵⁶⁷⁸⁹])", "1e", text)
+    return text.translate(_SUPERSCRIPTS)
 
 
 def printed_numbers(text: str) -> list[float]:
     """Every number in a text output, an HTML table or a code cell's printout."""
-    text = text.replace("−", "-").translate(_SUPERSCRIPTS)
-    return [float(t.replace("−", "-")) for t in _PRINTED.findall(text)]
+    return [float(t) for t in PRINTED.findall(plain_numerals(text))]
 
 
 def output_text(output: dict) -> str:

@@ -42,3 +42,18 @@ def test_code_roles_links_and_math_integers_are_not_prose():
 def test_an_asserted_number_binds_nothing():
     assert [q.text for q in unbound(page("The bubble is 0.58 km/h wide.", "assert round(w, 2) == 0.58", ""), [])] \
         == ["0.58"]
+
+
+def test_a_change_of_unit_binds_only_where_the_quoted_unit_names_it():
+    assert unbound(page("A kick of 0.5 mm.", "print(kick)", "kick 0.0005"), []) == []
+    assert [q.text for q in unbound(page("It took 0.5 s.", "print(kick)", "kick 0.0005"), [])] == ["0.5"]
+    assert [q.text for q in unbound(page("Within 0.2 of it.", "print(f)", "fraction 0.002"), [])] == ["0.2"]
+
+
+def test_directive_bodies_are_prose_and_code_blocks_are_not():
+    text = "```{exercise} Two folds at 1.25\n:label: ex-1\n\nFind 3.5 km/h.\n```\n```python\nx = 7.25\n```\n"
+    assert [q.text for q in quoted_numbers(text)] == ["1.25", "3.5"]
+
+
+def test_powers_of_ten_print_as_numbers():
+    assert unbound(page("Shown as ≫10⁶ and 2·10⁻⁴.", "print(x)", "≫10⁶, 2.1e-04"), []) == []
