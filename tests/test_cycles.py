@@ -398,6 +398,18 @@ TYPE_B_ROUTE = [Kind.LPC, Kind.LPC, Kind.SBP, Kind.SBP, Kind.LPC, Kind.LPC, Kind
 two of them beside folds, before the cycles approach a heteroclinic cycle between two saddle equilibria."""
 
 
+def ends_between_two_saddles(message: str) -> bool:
+    """Whether a branch of symmetric cycles ended near a saddle off the centre line: the equilibrium x* its message
+    names lies more than 1 mm aside and has an unstable eigenvalue, so the symmetric cycle passes near x* and its
+    mirror image −x* alike: a heteroclinic cycle, not a homoclinic orbit of the origin."""
+    import re
+
+    state = re.search(r"x\* = \[([^\]]*)\]", message)
+    unstable = re.search(r"unstable eigenvalues ([^)]*)\)", message)
+    return (state is not None and unstable is not None and unstable.group(1) != "none"
+            and abs(float(state.group(1).split()[0])) > 1e-3)
+
+
 def type_b_branch(factor: float = 1.0):
     from wheelset import WheelsetModel, conicity
 
@@ -437,7 +449,7 @@ def test_symmetric_type_b_branch_tells_folds_from_pitchforks(type_b):
     tests = np.array([half_period_tests(model, p) for p in branch.points])
     changes = np.sum(np.sign(tests[:-1]) != np.sign(tests[1:]), axis=0)
     assert changes.tolist() == [TYPE_B_ROUTE.count(Kind.SBP), TYPE_B_ROUTE.count(Kind.LPC)]
-    assert branch.status is Status.STOPPED and "heteroclinic" in branch.message, branch.message
+    assert branch.status is Status.STOPPED and ends_between_two_saddles(branch.message), branch.message
 
 
 def test_type_b_route_does_not_depend_on_the_step_sizes(type_b):
@@ -447,7 +459,7 @@ def test_type_b_route_does_not_depend_on_the_step_sizes(type_b):
         _, other = type_b_branch(factor)
         assert [s.kind for s in other.special] == TYPE_B_ROUTE
         assert [s.speed_kmh for s in other.special] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
-        assert other.status is Status.STOPPED and "heteroclinic" in other.message
+        assert other.status is Status.STOPPED and ends_between_two_saddles(other.message)
 
 
 ROUTE_SCRIPT = """
@@ -474,4 +486,4 @@ def test_type_b_route_on_a_generic_cpu_with_an_empty_cache(type_b, tmp_path):
     *points, message = json.loads(out.stdout.strip().splitlines()[-1])
     assert [kind for kind, _, _ in points] == [k.name for k in TYPE_B_ROUTE] and all(converged for _, _, converged in points)
     assert [speed for _, speed, _ in points] == pytest.approx([s.speed_kmh for s in branch.special], rel=1e-8)
-    assert "heteroclinic" in message
+    assert ends_between_two_saddles(message)

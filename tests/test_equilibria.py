@@ -19,7 +19,8 @@ import pytest
 import sympy as sp
 from scipy.optimize import brentq
 
-from wheelset.numerics import ContinuationSettings, Kind, SymbolicVectorField, curve_from, from_equilibrium
+from wheelset.numerics import (ContinuationSettings, Kind, SymbolicVectorField, branch_from, curve_from,
+                               from_equilibrium)
 from wheelset.numerics.fields.examples import planar_lyapunov
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
@@ -195,3 +196,8 @@ def test_auto07p_finds_the_same_codimension_two_points(branch, reactor_curves):
         assert [k for k, _ in theirs] == [k for k, _ in ours]
         for (kind_, a), (_, b) in zip(theirs, ours):
             np.testing.assert_allclose(a, b, rtol=1e-5 if kind_ is Kind.GH else 1e-6)
+
+
+def test_a_branch_of_equilibria_restarts_cycles_only_at_a_hopf_point(branch):
+    with pytest.raises(ValueError, match=r"starts at a Hopf point \(H\), not at .*LP.*; curve_from follows"):
+        branch_from(branch, branch.of_kind(Kind.LP)[0])

@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 
 from wheelset.numerics import (ContinuationSettings, Flow, Kind, ParameterValue, PeriodicOrbitProblem, Shooting,
-                               Status, SymbolicVectorField, from_hopf, hopf_point_at)
+                               Status, SymbolicVectorField, branch_from, from_equilibrium, from_hopf, hopf_point_at)
 
 x, y, mu, c = sp.symbols("x y mu c")
 FIELD = SymbolicVectorField([mu * x - y - x * (x ** 2 + y ** 2) + c * x ** 5, x + mu * y - y * (x ** 2 + y ** 2)],
@@ -60,3 +60,15 @@ def test_a_branch_pickles_without_its_source(branch):
     assert branch.source is not None  # what branch_from and curve_from reuse, in this process
     copy = pickle.loads(pickle.dumps(branch))
     assert copy.source is None and len(copy.points) == len(branch.points)
+
+
+def test_the_cycles_restart_from_a_hopf_point_of_a_branch_of_equilibria(branch):
+    """``branch_from(equilibria, H)``: the cycles of the explicit chain (``hopf_point_at``, ``for_hopf``,
+    ``from_hopf``), with nothing re-supplied but the user point; their radius √μ there."""
+    equilibria = from_equilibrium(FIELD, [0.0, 0.0], [0.0, -0.1], "mu", ContinuationSettings(bounds=((-0.1, 0.5),)))
+    [hopf] = equilibria.of_kind(Kind.H)
+    cycles = branch_from(equilibria, hopf, events=(ParameterValue("mu", 0.25),))
+    assert [s.kind for s in cycles.special] == [s.kind for s in branch.special] == [Kind.UZ]
+    assert cycles.special[0].amplitude == pytest.approx(branch.special[0].amplitude, rel=1e-7)
+    assert cycles.special[0].amplitude == pytest.approx(0.5, rel=1e-6)
+    assert cycles.status is branch.status
