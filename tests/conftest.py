@@ -75,6 +75,11 @@ SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static
            "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
 
 
+REGRESSION_SEEN = "regression_seen.txt"
+"""The ids of the regression values the tests' build of the book compared (``regression.SEEN_VARIABLE``), beside
+its ``_build``."""
+
+
 def newest_source() -> float:
     return max(path.stat().st_mtime for pattern in SOURCES for path in ROOT.glob(pattern))
 
@@ -92,7 +97,8 @@ def built_book(tmp_path_factory) -> Path:
         return existing
     out = tmp_path_factory.mktemp("book")
     jupyter_book = shutil.which("jupyter-book", path=str(Path(sys.executable).parent)) or shutil.which("jupyter-book")
+    seen = dict(os.environ, WHEELSET_REGRESSION_SEEN=str(out / REGRESSION_SEEN))
     build = subprocess.run([jupyter_book, "build", "-W", "-n", "--keep-going", "--path-output", str(out), str(ROOT)],
-                           capture_output=True, text=True, timeout=3600)
+                           capture_output=True, text=True, timeout=3600, env=seen)
     assert build.returncode == 0, build.stdout[-4000:] + build.stderr[-4000:]
     return out / "_build"

@@ -15,6 +15,9 @@ value fails.
 A deliberate change of the numerics moves values: run the book with ``WHEELSET_REGRESSION_RECORD=values.jsonl``
 (``check`` then records each value there instead of comparing it) and write them into the table with
 ``python -m wheelset.reproduction.regression values.jsonl``; the diff of the table shows what moved.
+
+With ``WHEELSET_REGRESSION_SEEN=file`` set, ``check`` also appends each id it compared to ``file``: the tests'
+build of the book sets it, so that a test sees that the build compared every entry (``tests/test_browser.py``).
 """
 from __future__ import annotations
 
@@ -28,9 +31,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 
-__all__ = ["RECORD_VARIABLE", "RegressionMismatch", "RegressionValue", "TOLERANCES", "check", "load"]
+__all__ = ["RECORD_VARIABLE", "SEEN_VARIABLE", "RegressionMismatch", "RegressionValue", "TOLERANCES", "check", "load"]
 
 RECORD_VARIABLE = "WHEELSET_REGRESSION_RECORD"
+SEEN_VARIABLE = "WHEELSET_REGRESSION_SEEN"
 
 TOLERANCES = {
     "closed form": (1e-10, "a closed form or the eigenvalues of a 4×4 matrix: rounding only"),
@@ -103,6 +107,9 @@ def check(value_id: str, ours) -> float:
     if value_id not in entries:
         raise RegressionMismatch(f"{value_id}: no regression value; record one (see wheelset.reproduction.regression)")
     entry = entries[value_id]
+    if os.environ.get(SEEN_VARIABLE):
+        with open(os.environ[SEEN_VARIABLE], "a", encoding="utf-8") as handle:
+            handle.write(value_id + "\n")
     if not entry.agrees(ours):
         raise RegressionMismatch(
             f"{value_id} ({entry.what}): ours {ours!r}, recorded {entry.value!r}; the difference "
