@@ -19,8 +19,8 @@ import pytest
 import sympy as sp
 from scipy.optimize import brentq
 
-from wheelset.numerics import (ContinuationSettings, Kind, SymbolicVectorField, branch_from, curve_from,
-                               from_equilibrium)
+from wheelset.numerics import (ContinuationSettings, Kind, Status, SymbolicVectorField, branch_from, curve_from,
+                               from_equilibrium, simulate)
 from wheelset.numerics.fields.examples import planar_lyapunov
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
@@ -201,3 +201,38 @@ def test_auto07p_finds_the_same_codimension_two_points(branch, reactor_curves):
 def test_a_branch_of_equilibria_restarts_cycles_only_at_a_hopf_point(branch):
     with pytest.raises(ValueError, match=r"starts at a Hopf point \(H\), not at .*LP.*; curve_from follows"):
         branch_from(branch, branch.of_kind(Kind.LP)[0])
+
+
+@pytest.fixture(scope="module")
+def cooled():
+    """β = 3: no fold of equilibria, two Hopf points joined by one family of cycles with one fold (AUTO-07p's demo
+    ``ab``)."""
+    return from_equilibrium(reactor(), [0.0, 0.0], [0.0, B, 3.0], "D", ContinuationSettings(bounds=((0.0, 0.4),)))
+
+
+def test_the_cycles_between_the_two_hopf_points_fold_once(cooled):
+    """From each Hopf point, at the defaults: the same fold of cycles, confirmed by a second multiplier at +1.
+    From the upper one the continuation later turns back on itself on a steep, strongly unstable stretch (the
+    tangent's parameter component changes sign with the nontrivial multiplier near 45, where a fold needs +1),
+    and the branch ends saying so instead of reporting a fold there."""
+    lower, upper = (branch_from(cooled, hopf) for hopf in cooled.of_kind(Kind.H))
+    folds = [branch.of_kind(Kind.LPC) for branch in (lower, upper)]
+    assert [len(f) for f in folds] == [1, 1] and all(f[0].converged for f in folds)
+    assert folds[0][0].parameter == pytest.approx(folds[1][0].parameter, rel=1e-8)
+    assert upper.status is Status.FAILED and "turned back on itself" in upper.message, upper.message
+
+
+@pytest.mark.usefixtures("auto07p_required")
+def test_auto07p_finds_the_same_fold_of_cycles(cooled):
+    """AUTO-07p's branch of cycles, started from one of ours near the lower Hopf point, folds where ours does."""
+    hopfs = cooled.of_kind(Kind.H)
+    lower = branch_from(cooled, hopfs[0])
+    [ours] = lower.of_kind(Kind.LPC)
+    start = lower.points[5]
+    run = simulate(reactor(), start.orbit.state, start.parameters, start.period, samples=801, rtol=1e-12, atol=1e-14)
+    theirs = auto07p.periodic_orbits(reactor_for_auto, start.parameters, 1, run.t, run.y.T, (0.1, 0.4), ds=0.001,
+                                     nmx=400)
+    # AUTO labels the two Hopf ends of the family LP too (the cycles shrink to the equilibrium there)
+    fold = next(value for kind, value, _ in theirs.special
+                if kind == "LPC" and all(abs(value - h.parameter) > 1e-3 for h in hopfs))
+    assert ours.parameter == pytest.approx(fold, rel=1e-6)

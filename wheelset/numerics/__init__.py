@@ -45,7 +45,8 @@ from .continuation.problem import ContinuationProblem, Evaluation, State
 from .continuation.results import Branch, Counts, Status
 from .continuation.settings import ContinuationSettings, Predictor
 from .core.errors import (ContractError, ConvergenceError, CorrectorFailure, IntegrationError, NormalFormError,
-                          NotSimpleHopfError, NumericsError, ShootingError, StartError, UnsafeCacheError)
+                          NotSimpleHopfError, NumericsError, ShootingError, StartError, TurnedBack,
+                          UnsafeCacheError)
 from .core.kinds import Kind, UserKind
 from .core.progress import ProgressBar
 from .dynamics.chaos import ChaosEvidence, chaos_evidence
@@ -69,7 +70,7 @@ __all__ = ["EquilibriumCurvePoint", "FoldCurveOfEquilibria", "HopfCurveOfEquilib
            "IntegrationError", "Kind", "LyapunovSpectrum", "NormalFormError", "NotSimpleHopfError", "NumericsError",
            "ParameterValue", "PeriodValue", "PeriodicOrbit", "PeriodicOrbitProblem", "PointStatus", "Predictor", "ProgressBar",
            "Ramp", "Scales", "Shooting", "ShootingError", "SpecialCurvePoint", "SpecialCycle", "StartError",
-           "State", "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "UnsafeCacheError",
+           "State", "Status", "SweepResult", "SymbolicVectorField", "TorusCurveProblem", "TurnedBack", "UnsafeCacheError",
            "UserKind", "VectorField", "branch_from", "chaos_evidence", "continuation", "curve_from", "cycle_at",
            "follow_equilibrium", "from_hopf", "from_orbits", "hopf_point_at", "locate_hopf", "lyapunov_exponents",
            "period_on_section", "poincare_section", "separation_exponent", "simulate", "stepped_ramp", "sweep",

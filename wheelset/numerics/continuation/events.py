@@ -43,7 +43,9 @@ class Event:
        a located point (default ``(None, None)``); a failure there is reported in the point's message, not
        raised;
     5. ``confirm(problem, located) -> Located``: a check of a converged location against what the event claims
-       (a multiplier at −1, say), returning it unchanged or marked not converged with a message;
+       (a multiplier at −1, say), returning it unchanged or marked not converged with a message, or raising
+       ``errors.TurnedBack`` where the crossing shows that the continuation turned back on itself (a turn of
+       the tangent that is no fold: the loop then ends the side with that message);
     6. ``annotate(point)``: what the event adds to the special point the problem built (e.g. in which parameter
        a curve turns); by default the point as it is.
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..core.errors import RECOVERABLE, CorrectorFailure
+from ..core.errors import RECOVERABLE, CorrectorFailure, TurnedBack
 from .contract import check_special_point, check_start
 from .corrector import correct, tangent, weighted_norm
 from .locate import locate
@@ -233,7 +233,10 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
             continue
         new = _onto_edge(problem, current, new, settings)
         new_values = _test_values(problem, events, new)
-        found = _events_found(problem, events, values, new_values, current, new, settings, side)
+        try:
+            found = _events_found(problem, events, values, new_values, current, new, settings, side)
+        except TurnedBack as err:
+            return side, Status.FAILED, _advised(problem, side, str(err))
         side.special += found
         point = _accept(problem, side, new.u, new.evaluation, callback)
         current, values = new, new_values

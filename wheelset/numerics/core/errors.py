@@ -7,6 +7,7 @@
     │   └── NormalFormError     a normal-form coefficient could not be computed
     ├── IntegrationError        the integrator gave up (step limit, step-size underflow)
     ├── StartError              a continuation or a curve could not start
+    ├── TurnedBack              the continuation turned back on itself (an event refused a turn of the tangent)
     ├── NotSimpleHopfError      not the linearisation of a simple Hopf point (also a ValueError)
     ├── NoCrossingError         no eigenvalue crosses the imaginary axis in a bracket (also a ValueError)
     └── CacheError
@@ -23,7 +24,7 @@ import numpy as np
 
 __all__ = ["CacheError", "ContractError", "ConvergenceError", "CorrectorFailure", "IntegrationError",
            "NoCrossingError", "NormalFormError", "NotSimpleHopfError", "NumericsError", "RECOVERABLE",
-           "ShootingError", "StartError", "UnsafeCacheError"]
+           "ShootingError", "StartError", "TurnedBack", "UnsafeCacheError"]
 
 
 class NumericsError(Exception):
@@ -36,6 +37,11 @@ class ConvergenceError(NumericsError):
 
 class CorrectorFailure(ConvergenceError):
     """Newton's method did not converge onto the curve from a predicted point."""
+
+
+class TurnedBack(NumericsError):
+    """The tangent's orientation flipped without a bifurcation that explains it (an event's ``confirm`` says
+    why): the curve would be followed back the way it came, so the loop ends the side there."""
 
 
 class ShootingError(ConvergenceError):

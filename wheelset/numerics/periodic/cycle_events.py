@@ -37,13 +37,18 @@ import numpy as np
 
 from ..continuation.events import Event, normalised_determinant
 from ..core.checks import positive
+from ..core.errors import TurnedBack
 from ..core.kinds import Kind
 from .periodic_normal_form import flip_coefficients, fold_coefficient
 
-__all__ = ["Fold", "NeimarkSacker", "PeriodDoubling", "PeriodValue", "SymmetryBreaking", "complex_pairs", "without"]
+__all__ = ["FOLD_TOLERANCE", "Fold", "NeimarkSacker", "PeriodDoubling", "PeriodValue", "SymmetryBreaking", "complex_pairs", "without"]
 
 CRITICAL_TOLERANCE = 1e-6
 """How close to its critical value (−1 for PD and SBP) the multiplier of a located point must be."""
+FOLD_TOLERANCE = 1e-2
+"""How close to +1 the second multiplier of a located fold must be: at a fold the two multipliers at +1 split like
+the square root of the location's error (the wheelset's folds: within 5e-4), so a turn of the tangent with no
+second multiplier near +1 is not a fold of cycles but the continuation turning back on itself."""
 
 
 
@@ -75,6 +80,18 @@ class Fold(Event):
             jacobian = state.evaluation.jacobian
             return normalised_determinant(jacobian[:, :jacobian.shape[0]])
         return float(state.tangent[self.position])
+
+    def confirm(self, problem, located):
+        """``located`` if a multiplier besides the trivial one lies within ``FOLD_TOLERANCE`` of +1; else the
+        turn is no fold of cycles but the continuation turning back on itself: ``TurnedBack``."""
+        multipliers = problem.orbit(located.state.evaluation).multipliers
+        second = without(multipliers, [1.0])
+        nearest = second[int(np.argmin(np.abs(second - 1.0)))]
+        if abs(nearest - 1.0) <= FOLD_TOLERANCE:
+            return located
+        raise TurnedBack(f"the continuation turned back on itself at {problem.describe(located.state.u)}: the "
+                         f"tangent's parameter component changed sign, but no multiplier besides the trivial one "
+                         f"is near +1 (the nearest is {complex(nearest):.6g}), so this is no fold of cycles")
 
     def coefficients(self, problem, state):
         """b of the LPC normal form dξ/dt = bξ² (``periodic_normal_form.fold_coefficient``), invariant: (b, b)."""
