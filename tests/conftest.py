@@ -39,18 +39,18 @@ def on_ci() -> bool:
     return os.environ.get("CI", "").lower() == "true"
 
 
-AUTO07P_INSTALL = "`apt-get install gfortran && pip install bifpy==0.3.0`"
+def _missing(name: str, install: str, err=None):
+    """A dependency the README installs is missing: skip saying how to install it, except on CI, where that is a
+    failure."""
+    if on_ci():
+        raise RuntimeError(f"{name} is not installed, but CI must run these tests ({install})") from err
+    pytest.skip(f"{name} is not installed: {install}", allow_module_level=True)
 
 
 def require_auto07p():
-    """Skip where bifpy (AUTO-07p) is missing, saying how to install it, except on CI, where every cross-check
-    with AUTO-07p must run (the README's test command installs it)."""
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    if importlib.import_module("auto07p").available():
-        return
-    if on_ci():
-        raise RuntimeError(f"bifpy (AUTO-07p) is not installed, but CI must run this cross-check ({AUTO07P_INSTALL})")
-    pytest.skip(f"bifpy (AUTO-07p) is not installed: {AUTO07P_INSTALL}", allow_module_level=True)
+    """Skip a cross-check with AUTO-07p where bifpy is missing (``_missing``)."""
+    if not importlib.import_module("auto07p").available():
+        _missing("bifpy (AUTO-07p)", "`apt-get install gfortran && pip install bifpy==0.3.0`")
 
 
 @pytest.fixture
@@ -65,12 +65,11 @@ def import_or_skip(name: str, install: str):
     try:
         return importlib.import_module(name)
     except ImportError as err:
-        if on_ci():
-            raise RuntimeError(f"{name} is not installed, but CI must run these tests ({install})") from err
-        pytest.skip(f"{name} is not installed: {install}", allow_module_level=True)
+        _missing(name, install, err)
 
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))  # auto07p, the AUTO-07p driver the cross-checks share
 SOURCES = ["_config.yml", "_toc.yml", "book/*.ipynb", "book/*.md", "book/_static/*", "book/_ext/*.py",
            "wheelset/**/*.py", "wheelset/data/*", "benchmarks/results.json"]
 

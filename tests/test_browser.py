@@ -176,17 +176,3 @@ def test_reproduction_report_lists_every_number(browser, html):
             assert (html / "book" / page_file).exists(), target
             assert label and f'id="{label}"' in (html / "book" / page_file).read_text(), target
 
-
-def test_the_build_compared_every_regression_value(built_book):
-    """The tests' build of the book compared each value of the regression table (``regression.SEEN_VARIABLE``): no
-    entry is left unchecked by a loop that ran shorter or a cell that no longer calls it."""
-    from conftest import REGRESSION_SEEN, on_ci
-    from wheelset.reproduction import regression
-
-    seen_file = built_book.parent / REGRESSION_SEEN
-    if not seen_file.exists():
-        if on_ci():
-            pytest.fail(f"the tests' build left no {REGRESSION_SEEN}")
-        pytest.skip("the book was built outside the tests, which did not record what its build compared")
-    seen = set(seen_file.read_text(encoding="utf-8").split())
-    assert sorted(set(regression.load()) - seen) == []

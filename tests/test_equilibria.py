@@ -212,9 +212,12 @@ def cooled():
 
 def test_the_cycles_between_the_two_hopf_points_fold_once(cooled):
     """From each Hopf point, at the defaults: the same fold of cycles, confirmed by a second multiplier at +1.
-    From the upper one the continuation later turns back on itself on a steep, strongly unstable stretch (the
-    tangent's parameter component changes sign with the nontrivial multiplier near 45, where a fold needs +1),
-    and the branch ends saying so instead of reporting a fold there."""
+
+    A limitation this test keeps in view: neither branch reaches the other Hopf point, as AUTO-07p's does.  The
+    lower one ends in a corrector failure; on the upper one the continuation turns back on itself on a steep,
+    strongly unstable stretch (the tangent's parameter component changes sign with the nontrivial multiplier
+    near 45, where a fold of a planar system's cycles needs it at +1), and the branch ends saying so instead of
+    reporting a fold there and following itself back.  Once that is mended, the end asserted here changes."""
     lower, upper = (branch_from(cooled, hopf) for hopf in cooled.of_kind(Kind.H))
     folds = [branch.of_kind(Kind.LPC) for branch in (lower, upper)]
     assert [len(f) for f in folds] == [1, 1] and all(f[0].converged for f in folds)

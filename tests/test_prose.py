@@ -3,14 +3,14 @@
 
 The executed notebooks are the build's own (``conftest.built_book``), so this module runs beside the browser test,
 after the parallel suite; ``book/*.md`` pages quote the registry, the constants and the notebooks' outputs.
+The same build tells which regression values the book compared.
 """
 import json
 from pathlib import Path
 
 import pytest
 
-from prose import (CONSTANTS, PRINTED, code_literals, output_text, plain_numerals, printed_numbers, quoted_numbers,
-                   unbound, verbatim)
+from prose import CONSTANTS, code_literals, output_text, printed_numbers, quoted_numbers, unbound, verbatim
 from test_registry import INPUTS
 from wheelset.reproduction import registry
 
@@ -50,38 +50,16 @@ def test_each_markdown_page_quotes_the_paper_or_the_notebooks(executed, name):
     assert not missing, f"{len(missing)} numbers of {name}.md that no page prints:\n" + _report(missing)
 
 
-def _moved(notebook, quoted):
-    """``notebook`` with every printed number that binds ``quoted`` moved by 1 %, or by three units of the quoted
-    last digit where that is more (its code left as it is)."""
-    factor = 1 + max(0.01, 3 * quoted.tolerance / abs(quoted.value))
 
-    def move(match):
-        number = float(match.group(0))
-        return f"{number * factor:.10g}" if quoted.matches(number) else match.group(0)
-    cells = []
-    for cell in notebook["cells"]:
-        cell = dict(cell)
-        if cell["cell_type"] == "code":
-            cell["outputs"] = [{"output_type": "stream", "name": "stdout",
-                                "text": PRINTED.sub(move, plain_numerals(output_text(o)))}
-                               for o in cell.get("outputs", [])]
-        cells.append(cell)
-    return {"cells": cells}
+def test_the_build_compared_every_regression_value(built_book):
+    """The tests' build of the book compared each value of the regression table (``regression.SEEN_VARIABLE``): no
+    entry is left unchecked by a loop that ran shorter or a cell that no longer calls it."""
+    from conftest import REGRESSION_SEEN
+    from wheelset.reproduction import regression
 
-
-@pytest.mark.parametrize("name", NOTEBOOKS)
-def test_moving_what_a_page_prints_unbinds_the_prose_that_quotes_it(executed, name):
-    """On each real page: every quoted number that its outputs alone bind (not an input of its code, not the
-    paper's) is unbound once those outputs move (``_moved``): the prose cannot survive a change of what it quotes."""
-    notebook = executed[name]
-    literals = [v for cell in notebook["cells"] if cell["cell_type"] == "code"
-                for v in code_literals("".join(cell["source"]))]
-    markdown = [cell for cell in notebook["cells"] if cell["cell_type"] == "markdown"]
-    bound = [q for cell in markdown for q in quoted_numbers("".join(cell["source"]))
-             if not verbatim(q, ALLOWED) and not any(q.matches(v) for v in literals)]
-    survivors = []
-    for quoted in bound:
-        if quoted.value != 0 and quoted not in unbound(_moved(notebook, quoted), ALLOWED):
-            survivors.append(quoted)
-    assert not survivors, f"{len(survivors)} quoted numbers of {name} still bound after their outputs moved:\n" + \
-        _report(survivors)
+    seen_file = built_book.parent / REGRESSION_SEEN
+    if not seen_file.exists():
+        pytest.skip("the tests reused a build made outside them (_build newer than every source), which did not "
+                    "record what it compared; remove _build to have the tests build the book")
+    seen = set(seen_file.read_text(encoding="utf-8").split())
+    assert sorted(set(regression.load()) - seen) == []

@@ -32,21 +32,28 @@ def klingel_frequency(a, lam0: float, speed: float) -> float:
     return speed * math.sqrt(lam0 * a[3] / a[6])
 
 
+def suspension_frequencies(a, lam0: float) -> tuple[float, float]:
+    """``(ω_y², ω_ψ²) = (a1 + a2λ0, a5 − a6λ0)`` (1/s²): the squared natural frequencies of the lateral and the yaw
+    suspension, the gravitational stiffness included."""
+    a1, a2, a3, a4, a5, a6, a7 = a
+    return a1 + a2 * lam0, a5 - a6 * lam0
+
+
 def klingel_gap(a, lam0: float, speed: float) -> float:
     """ω_K² − ω0² at the Hopf speed ``speed``, exactly: v_b² (ω_y² − ω_ψ²)² / (a3 + a7)².
 
-    Here ω_y² = a1 + a2λ0 and ω_ψ² = a5 − a6λ0 are the squared natural frequencies of the lateral and the yaw
-    suspension (with the gravitational stiffness), and ω0² = (ω_ψ² a3 + ω_y² a7)/(a3 + a7) is their mean weighted by
-    the creep coefficients (``hopf_frequency``): the suspension sets the frequency of hunting, whatever the speed.
+    Here ω_y², ω_ψ² are the squared natural frequencies of the lateral and the yaw suspension
+    (``suspension_frequencies``), and ω0² = (ω_ψ² a3 + ω_y² a7)/(a3 + a7) is their mean weighted by
+    the creep coefficients (``hopf_frequency``): the suspension sets the frequency of hunting, the speed having
+    dropped out.
     From P(iω0) = 0: the imaginary part gives that ω0²; the real part, c4 = ω0²(c2 − ω0²) with
     c4 = ω_y²ω_ψ² + a3a4λ0 and c2 − ω0² = (ω_y² a3 + ω_ψ² a7)/(a3 + a7) + a3a7/v², gives
     a3a4λ0 = ω0² a3a7/v² + a3a7(ω_y² − ω_ψ²)²/(a3 + a7)², and dividing by a3a7/v² this identity.  So v_b is where
     Klingel's frequency, which grows with the speed, has reached the suspension's, and passed it by this much: not at
     all when ω_y = ω_ψ.
     """
-    a1, a2, a3, a4, a5, a6, a7 = a
-    lateral, yaw = a1 + a2 * lam0, a5 - a6 * lam0
-    return speed ** 2 * (lateral - yaw) ** 2 / (a3 + a7) ** 2
+    lateral, yaw = suspension_frequencies(a, lam0)
+    return speed ** 2 * (lateral - yaw) ** 2 / (a[2] + a[6]) ** 2
 
 
 def divergence(a, speed: float) -> float:

@@ -6,8 +6,9 @@ equilibrium and is simulated for ``settle`` seconds (ODEPACK's LSODA, independen
 
 * ``Attractor.ESCAPE``: |y| reached 8 mm, the flange and the end of eq.(27)'s fit;
 * ``Attractor.EQUILIBRIUM``: the motion has died out (half peak-to-peak of y below 1 µm);
-* ``Attractor.CYCLE``: a periodic motion, with ``period`` the number of distinct maxima of y per repetition
-  (1, 2, …; maxima closer than 0.2 % of the amplitude are one).
+* ``Attractor.CYCLE``: a periodic motion, with ``period`` the number of distinct maxima of y over the last ``TAIL``
+  seconds (1, 2, …; maxima closer than 0.2 % of the amplitude are one): a settled cycle's period, a count where
+  the motion does not repeat.
 
 ``drift`` (the change of the amplitude between the last two windows of ``TAIL`` seconds, relative) tells a
 settled point from a slow transient, near a bifurcation: ``settled(row)`` is False where it exceeds

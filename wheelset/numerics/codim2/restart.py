@@ -2,9 +2,10 @@
 the problem it continued (``Branch.source``), so a new branch or curve from one of its special points needs only
 what is new.
 
-* ``branch_from(branch, point)``: at a Hopf point (H) of equilibria the cycles born there (``cycles.from_hopf``),
-  at a flip (PD) the period-2 cycles, at a symmetry-breaking pitchfork (SBP) the asymmetric ones (``switching``),
-  with the branch's field or flow, free parameter, scales, segments and settings;
+* ``branch_from(branch, point)``: at a Hopf point (H) of equilibria the cycles born there (``cycles.from_hopf``,
+  with the branch's field, free parameter and settings, scaled by the Hopf point), at a flip (PD) the period-2
+  cycles, at a symmetry-breaking pitchfork (SBP) the asymmetric ones (``switching``, with the branch's flow,
+  free parameter, scales, segments and settings);
 * ``curve_from(branch, point, free, bounds)``: the curve of the point's kind in two parameters: of an LPC, PD or
   NS point of cycles (``tracking.track``), of an LP or H point of a branch of equilibria
   (``equilibrium_curves.equilibrium_curve``).
@@ -15,6 +16,7 @@ import numpy as np
 
 from ..continuation.palc import continuation
 from ..continuation.results import Branch
+from ..core.checks import positive
 from ..core.kinds import Kind
 from ..equilibria.branch import EquilibriumProblem
 from ..equilibria.hopf import hopf_point_at
@@ -81,6 +83,7 @@ def _cycles_at_hopf(problem: EquilibriumProblem, point, settings, amplitude, seg
                          f"{point.kind}; curve_from follows the curve of an LP or H point")
     hopf = hopf_point_at(problem.field, point.state, point.parameters, problem.parameter_index)
     shooting = Shooting(Flow(problem.field), 1 if segments is None else segments)
+    amplitude = None if amplitude is None else positive(amplitude, "amplitude")
     return from_hopf(PeriodicOrbitProblem.for_hopf(shooting, hopf, amplitude), hopf, settings, **loop)
 
 

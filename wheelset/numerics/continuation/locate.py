@@ -5,7 +5,8 @@ the arclength from the step's start, each trial point corrected onto the
 curve on the hyperplane through the prediction ``u + s·t``.  A trial whose
 corrector fails (or carries it out of the step) is replaced by the bracket's midpoint, and if that fails too
 the location ends, not converged, with the bracket it reached: a location
-reports, it never raises.
+reports, it never raises, except where the event's ``confirm`` finds that the continuation turned back on itself
+(``errors.TurnedBack``), which ends the side.
 """
 from __future__ import annotations
 

@@ -9,9 +9,9 @@ compared with the previous ones; every event that changed sign is located
 the settings' ``bounds`` (on their edge: the step that leaves the box is
 corrected onto the edge it crosses, as AUTO's boundary), at ``max_points``, after ``stop_after`` special
 points, when the curve closes, when the problem's or the caller's stop
-condition says so, or when the corrector fails with every step down to
-``min_step``; with ``both_sides`` it then continues backwards from the first
-point and joins the two halves.
+condition says so, when an event's ``confirm`` finds that it turned back on itself (``errors.TurnedBack``), or
+when the corrector fails with every step down to ``min_step``; with ``both_sides`` it then continues backwards
+from the first point and joins the two halves.
 
 The loop does not know what the problem is: cycles in one parameter and
 codimension-2 curves in two run through the same code (``problem``).
@@ -164,13 +164,25 @@ def _test_values(problem, events, state: State) -> list:
 
 
 def _first_step(problem, events, first: Evaluation, current: State, values, settings, side, progress):
-    """The special points between the two given points (``continuation``'s ``start_is_special``)."""
+    """The special points between the two given points (``continuation``'s ``start_is_special``), or the end of
+    the side if an event found the continuation turned back there."""
     start = State(first.u, tangent(first.jacobian, current.tangent, problem.weights), first)
-    found = _events_found(problem, events, _test_values(problem, events, start), values, start,
-                          current, settings, side)
-    side.special += found
-    if found and progress is not None:
-        progress.update(current.u, found)
+    found, end = _events_or_end(problem, events, _test_values(problem, events, start), values, start, current,
+                                settings, side)
+    if end is None:
+        side.special += found
+        if found and progress is not None:
+            progress.update(current.u, found)
+    return end
+
+
+def _events_or_end(problem, events, values, new_values, current: State, new: State, settings, side):
+    """``(special points, None)`` of the step from ``current`` to ``new``, or ``(None, end)`` where an event
+    found that the continuation turned back on itself there."""
+    try:
+        return _events_found(problem, events, values, new_values, current, new, settings, side), None
+    except TurnedBack as err:
+        return None, (Status.FAILED, _advised(problem, side, str(err)))
 
 
 def _next_step(h: float, iterations: int, change: float, settings) -> float:
@@ -210,8 +222,9 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
     _accept(problem, side, first.u, first, callback)
     current = State(second.u, tangent(second.jacobian, start_direction, W), second)
     values = _test_values(problem, events, current)
-    if not start_is_special:
-        _first_step(problem, events, first, current, values, settings, side, progress)
+    if not start_is_special and (end := _first_step(problem, events, first, current, values, settings, side,
+                                                     progress)) is not None:
+        return side, *end
     _accept(problem, side, second.u, second, callback)
     if (enough := _enough(settings, side, problem.describe(second.u))) is not None:
         return side, *enough
@@ -233,10 +246,9 @@ def _one_side(problem, first: Evaluation, second: Evaluation, settings, events, 
             continue
         new = _onto_edge(problem, current, new, settings)
         new_values = _test_values(problem, events, new)
-        try:
-            found = _events_found(problem, events, values, new_values, current, new, settings, side)
-        except TurnedBack as err:
-            return side, Status.FAILED, _advised(problem, side, str(err))
+        found, end = _events_or_end(problem, events, values, new_values, current, new, settings, side)
+        if end is not None:
+            return side, *end
         side.special += found
         point = _accept(problem, side, new.u, new.evaluation, callback)
         current, values = new, new_values

@@ -46,9 +46,10 @@ __all__ = ["FOLD_TOLERANCE", "Fold", "NeimarkSacker", "PeriodDoubling", "PeriodV
 CRITICAL_TOLERANCE = 1e-6
 """How close to its critical value (−1 for PD and SBP) the multiplier of a located point must be."""
 FOLD_TOLERANCE = 1e-2
-"""How close to +1 the second multiplier of a located fold must be: at a fold the two multipliers at +1 split like
-the square root of the location's error (the wheelset's folds: within 5e-4), so a turn of the tangent with no
-second multiplier near +1 is not a fold of cycles but the continuation turning back on itself."""
+"""How close to +1 the second multiplier of a located fold must be.  At a fold the two multipliers at +1 split
+like the square root of the location's error (with ``locate_tolerance`` 1e-9, a few times 1e-5: this leaves a
+factor of some hundreds), so a turn with no second multiplier near +1 is not a fold of cycles but the
+continuation turning back on itself."""
 
 
 
@@ -89,9 +90,10 @@ class Fold(Event):
         nearest = second[int(np.argmin(np.abs(second - 1.0)))]
         if abs(nearest - 1.0) <= FOLD_TOLERANCE:
             return located
-        raise TurnedBack(f"the continuation turned back on itself at {problem.describe(located.state.u)}: the "
-                         f"tangent's parameter component changed sign, but no multiplier besides the trivial one "
-                         f"is near +1 (the nearest is {complex(nearest):.6g}), so this is no fold of cycles")
+        test = "the bordered determinant" if self.bordered else "the tangent's parameter component"
+        raise TurnedBack(f"the continuation turned back on itself at {problem.describe(located.state.u)}: {test} "
+                         f"changed sign, but no multiplier besides the trivial one is near +1 (the nearest is "
+                         f"{complex(nearest):.6g}), so this is no fold of cycles")
 
     def coefficients(self, problem, state):
         """b of the LPC normal form dξ/dt = bξ² (``periodic_normal_form.fold_coefficient``), invariant: (b, b)."""
