@@ -4,16 +4,11 @@ bifpy compiles AUTO-07p from source (needs gfortran; the README's test command
 installs both).  Where it is missing the test is skipped with the reason,
 except on CI (``CI=true``), where it must run.
 """
-import sys
-from pathlib import Path
-
+import auto07p
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import auto07p  # noqa: E402
-
-from conftest import require_auto07p  # noqa: E402
-from wheelset.reproduction import paper_branch, paper_model  # noqa: E402
+from conftest import require_auto07p
+from wheelset.reproduction import paper_branch, paper_model
 
 require_auto07p()
 

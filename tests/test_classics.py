@@ -6,8 +6,6 @@ bifurcation of cycles known exactly (``examples.exact_torus``).  The reactor of 
 Hopf points of equilibria, their curves) is in ``test_equilibria.py``, Rössler's flip and flip curve in
 ``test_user_model.py``."""
 import re
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,8 +17,7 @@ from wheelset.numerics import (ContinuationSettings, Flow, Kind, PeriodicOrbitPr
                                from_orbits, locate_hopf, simulate)
 from wheelset.numerics.fields.examples import exact_torus
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import auto07p  # noqa: E402
+import auto07p
 
 USED = ["ContinuationSettings", "Flow", "Kind", "PeriodicOrbitProblem", "PeriodValue", "Scales", "Shooting", "Status",
         "SymbolicVectorField", "follow_equilibrium", "from_equilibrium", "from_hopf", "from_orbits", "locate_hopf", "simulate"]

@@ -214,9 +214,15 @@ class NoSpecialPoint(ContinuationProblem):
     beta2 = -1.0
 
 
-class SpecialAsDict(BogdanovTakensEquilibria):
+class SpecialBuiltBy(BogdanovTakensEquilibria):
+    """Its special point is ``build(x, kind)``: a record that breaks rule 5 in one way."""
+
+    def __init__(self, beta2: float, build):
+        super().__init__(beta2)
+        self.build = build
+
     def special_point(self, located, kind, coefficients, message):
-        return {"x": float(located.state.u[0]), "kind": kind}
+        return self.build(float(located.state.u[0]), kind)
 
 
 @dataclass(frozen=True)
@@ -225,20 +231,10 @@ class Unindexed:
     kind: object
 
 
-class SpecialWithoutIndex(BogdanovTakensEquilibria):
-    def special_point(self, located, kind, coefficients, message):
-        return Unindexed(float(located.state.u[0]), kind)
-
-
 @dataclass(frozen=True)
 class Unkinded:
     index: int
     x: float
-
-
-class SpecialWithoutKind(BogdanovTakensEquilibria):
-    def special_point(self, located, kind, coefficients, message):
-        return Unkinded(0, float(located.state.u[0]))
 
 
 class KindAsString(Event):
@@ -253,9 +249,9 @@ class KindAsString(Event):
     (WrongResidual(-1.0), 3, r"the residual has shape \(1,\); with 3 unknowns it must have 2 equations"),
     (NoWeights(-1.0), 1, "no weights"),
     (NoSpecialPoint(), 5, r"no method special_point\(\)"),
-    (SpecialAsDict(-1.0), 5, "returned a dict, not a dataclass"),
-    (SpecialWithoutIndex(-1.0), 5, "has no field index"),
-    (SpecialWithoutKind(-1.0), 5, "has no field kind"),
+    (SpecialBuiltBy(-1.0, lambda x, kind: {"x": x, "kind": kind}), 5, "returned a dict, not a dataclass"),
+    (SpecialBuiltBy(-1.0, Unindexed), 5, "has no field index"),
+    (SpecialBuiltBy(-1.0, lambda x, kind: Unkinded(0, x)), 5, "has no field kind"),
 ])
 def test_a_broken_rule_is_named(problem, rule, text):
     with pytest.raises(ContractError, match=f"breaks rule {rule} of its contract: .*{text}"):

@@ -1,4 +1,6 @@
 """Shooting and continuation of cycles on systems with exact answers, and on the wheelset."""
+import re
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -402,8 +404,6 @@ def ends_between_two_saddles(message: str) -> bool:
     """Whether a branch of symmetric cycles ended near a saddle off the centre line: the equilibrium x* its message
     names lies more than 1 mm aside and has an unstable eigenvalue, so the symmetric cycle passes near x* and its
     mirror image −x* alike: a heteroclinic cycle, not a homoclinic orbit of the origin."""
-    import re
-
     state = re.search(r"x\* = \[([^\]]*)\]", message)
     unstable = re.search(r"unstable eigenvalues ([^)]*)\)", message)
     return (state is not None and unstable is not None and unstable.group(1) != "none"

@@ -11,8 +11,6 @@ T = −2 − β − E + B u₁ and the determinant Δ = (1 + E)(1 + β − B u�
 are the zeros of Δ, its Hopf points the zeros of T where Δ > 0: found here by bracketing in u₁, independently of
 the continuation.
 """
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,8 +21,7 @@ from wheelset.numerics import (ContinuationSettings, Kind, Status, SymbolicVecto
                                from_equilibrium, simulate)
 from wheelset.numerics.fields.examples import planar_lyapunov
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import auto07p  # noqa: E402
+import auto07p
 
 B, BETA = 14.0, 2.0
 BOUNDS = (0.0, 0.2)

@@ -6,8 +6,6 @@ its characteristic polynomial), the cycles born there double their period furthe
 runs in (a, c).  AUTO-07p, an independent code (orthogonal collocation), follows the same cycles from one of
 ours and the same flip curve, and must agree to 1e-7.
 """
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,8 +17,7 @@ from wheelset.numerics import (ContinuationSettings, Flow, Kind, ParameterValue,
                                Status, SymbolicVectorField, curve_from, follow_equilibrium, from_hopf, locate_hopf,
                                simulate)
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-import auto07p  # noqa: E402
+import auto07p
 
 USED = ["ContinuationSettings", "Flow", "Kind", "ParameterValue", "PeriodicOrbitProblem", "Shooting", "Status",
         "SymbolicVectorField", "curve_from", "follow_equilibrium", "from_hopf", "locate_hopf", "simulate"]
